@@ -1,0 +1,54 @@
+/**
+ * \file errors.h
+ * \brief Error policy of the core.
+ *
+ * | situation                                  | mechanism                                   |
+ * |--------------------------------------------|---------------------------------------------|
+ * | bad user input (empty data, alpha < 0, ...) | InvalidInputError (std::invalid_argument)   |
+ * | API misuse: dead id, broken precondition    | PCL_SIMPLEX_CHECK -> TopologyError          |
+ * | operation legitimately impossible           | canX() predicate; X() returns an invalid id |
+ * | broken data structure                       | validate() report                           |
+ * | numerical breakdown (NaN/Inf in a solver)   | NumericalError (std::runtime_error)         |
+ *
+ * No exception crosses the PCL adapter: it catches these and reports PCL_ERROR.
+ */
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace pcl_simplex {
+
+/** \brief Invalid input data or parameter; the message names the value and what was expected. */
+class InvalidInputError : public std::invalid_argument
+{
+public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/** \brief Misuse of a topology API (dead element, violated precondition). */
+class TopologyError : public std::logic_error
+{
+public:
+  using std::logic_error::logic_error;
+};
+
+/** \brief A solver produced a non-finite value. */
+class NumericalError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+[[noreturn]] void throwTopologyError(const char* file, int line, const std::string& message);
+} // namespace detail
+
+} // namespace pcl_simplex
+
+/** \brief Always-on precondition check that throws pcl_simplex::TopologyError with file:line. */
+#define PCL_SIMPLEX_CHECK(cond, msg)                                                     \
+  do {                                                                                   \
+    if (!(cond))                                                                         \
+      ::pcl_simplex::detail::throwTopologyError(__FILE__, __LINE__, (msg));              \
+  } while (0)

@@ -1,0 +1,42 @@
+/**
+ * \file triangulation.h
+ * \brief Conversion of a simplex mesh to a triangle mesh.
+ *
+ * Two modes:
+ *  - FaceFan: the mesh's own vertices plus one point per surface face, each face a fan of triangles
+ *    around its point. Output vertex k < V is the k-th live simplex vertex (in index order).
+ *    Boundary faces are left open. A closed simplex mesh gives a closed, consistently oriented,
+ *    edge-manifold triangle mesh.
+ *  - Dual: one triangle per simplex vertex, with corners at the face points of its three faces;
+ *    output vertex k is the k-th live face (boundary faces included, listed in hole_vertices), so
+ *    dualOfTriangles(toTriangleMesh(m, Dual), {.hole_vertices}) rebuilds m's connectivity.
+ *
+ * The face point minimises sum_k |X - P_k|^2 + sum_k ((X - P_k) . n_k)^2 over the face's vertices
+ * P_k with neighbour-plane normals n_k: near the vertices and their tangent planes, hence on the
+ * smooth surface rather than at the (inner) centroid (simplex-math.md §3.7).
+ */
+#pragma once
+
+#include <pcl_simplex/core/simplex_mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
+
+namespace pcl_simplex {
+
+/** \brief Triangulation mode of toTriangleMesh(). */
+enum class TriangulationMode
+{
+  FaceFan, ///< mesh vertices + a point per face, each face a fan of triangles
+  Dual     ///< one triangle per simplex vertex (the dual triangulation)
+};
+
+/** \brief Point representing face f on the surface (tangent-plane quadric, see file doc). */
+Vec3 facePoint(const SimplexMesh& mesh, FaceId f);
+
+/** \brief Triangulate mesh.
+  * \param[in] mesh the simplex mesh
+  * \param[in] mode FaceFan or Dual
+  * \param[out] hole_vertices (Dual mode, optional) output vertices that stand for boundary faces */
+TriangleMesh toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode = TriangulationMode::FaceFan,
+                            std::vector<std::uint32_t>* hole_vertices = nullptr);
+
+} // namespace pcl_simplex

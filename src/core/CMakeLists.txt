@@ -1,0 +1,22 @@
+add_library(pcl_simplex_core
+  simplex_mesh.cpp
+  validation.cpp
+  triangle_mesh.cpp
+  builders.cpp
+  triangulation.cpp
+  geometry.cpp
+)
+add_library(pcl_simplex::core ALIAS pcl_simplex_core)
+set_target_properties(pcl_simplex_core PROPERTIES EXPORT_NAME core)
+target_include_directories(pcl_simplex_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(pcl_simplex_core PUBLIC cxx_std_17)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(pcl_simplex_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+pcl_simplex_set_warnings(pcl_simplex_core)
+install(TARGETS pcl_simplex_core EXPORT pcl_simplexTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,107 @@
+#include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/triangulation.h>
+
+#include <cmath>
+
+namespace pcl_simplex {
+
+namespace {
+
+/** Solve the symmetric 3x3 system A x = b by Cramer's rule; false if singular. */
+bool
+solve3(const double A[3][3], const Vec3& b, Vec3& x)
+{
+  const double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                     A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
+    return false;
+  const double bb[3] = {b.x, b.y, b.z};
+  double out[3];
+  for (int c = 0; c < 3; ++c) {
+    double M[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        M[i][j] = (j == c) ? bb[i] : A[i][j];
+    out[c] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+              M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+             det;
+  }
+  x = {out[0], out[1], out[2]};
+  return isFinite(x);
+}
+
+} // namespace
+
+Vec3
+facePoint(const SimplexMesh& mesh, FaceId f)
+{
+  double A[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  Vec3 b{0, 0, 0};
+  Vec3 centroid{0, 0, 0};
+  int k = 0;
+  const DartId start = mesh.faceDart(f);
+  DartId d = start;
+  do {
+    const VertexId v = SimplexMesh::vertexOf(d);
+    const Vec3& p = mesh.position(v);
+    const Vec3 n = vertexGeometry(mesh, v).normal; // zero when degenerate: only the point term remains
+    const double nn[3] = {n.x, n.y, n.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        A[i][j] += (i == j ? 1.0 : 0.0) + nn[i] * nn[j];
+    b += p + dot(n, p) * n;
+    centroid += p;
+    ++k;
+    d = mesh.faceNext(d);
+  } while (d != start);
+  centroid = centroid / static_cast<double>(k);
+  Vec3 x;
+  return solve3(A, b, x) ? x : centroid;
+}
+
+TriangleMesh
+toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std::uint32_t>* hole_vertices)
+{
+  TriangleMesh out;
+  if (hole_vertices)
+    hole_vertices->clear();
+  if (mode == TriangulationMode::FaceFan) {
+    std::vector<std::uint32_t> index(mesh.vertexCapacity(), kInvalidIndex);
+    for (VertexId v : mesh.vertices()) {
+      index[v.idx()] = static_cast<std::uint32_t>(out.points.size());
+      out.points.push_back(mesh.position(v));
+    }
+    for (FaceId f : mesh.faces()) {
+      if (mesh.isBoundary(f))
+        continue;
+      const std::uint32_t c = static_cast<std::uint32_t>(out.points.size());
+      out.points.push_back(facePoint(mesh, f));
+      const DartId start = mesh.faceDart(f);
+      DartId d = start;
+      do {
+        const DartId e = mesh.faceNext(d);
+        out.triangles.push_back({index[SimplexMesh::vertexOf(d).idx()], index[SimplexMesh::vertexOf(e).idx()], c});
+        d = e;
+      } while (d != start);
+    }
+    return out;
+  }
+  // Dual: a point per face, a triangle per vertex with its three faces in CCW order.
+  std::vector<std::uint32_t> index(mesh.faceCapacity(), kInvalidIndex);
+  for (FaceId f : mesh.faces()) {
+    index[f.idx()] = static_cast<std::uint32_t>(out.points.size());
+    if (mesh.isBoundary(f)) {
+      if (hole_vertices)
+        hole_vertices->push_back(index[f.idx()]);
+      out.points.push_back(faceCentroid(mesh, f));
+    }
+    else
+      out.points.push_back(facePoint(mesh, f));
+  }
+  for (VertexId v : mesh.vertices())
+    out.triangles.push_back({index[mesh.vertexFace(v, 0).idx()], index[mesh.vertexFace(v, 1).idx()],
+                             index[mesh.vertexFace(v, 2).idx()]});
+  return out;
+}
+
+} // namespace pcl_simplex

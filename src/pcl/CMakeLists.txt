@@ -1,0 +1,1 @@
+# PCL adapter (filled in by the deformation issue)
