@@ -5,6 +5,11 @@ add_library(pcl_simplex_core
   builders.cpp
   triangulation.cpp
   geometry.cpp
+  closest_point.cpp
+  neighborhoods.cpp
+  deformation.cpp
+  subdivision.cpp
+  reconstruction.cpp
 )
 add_library(pcl_simplex::core ALIAS pcl_simplex_core)
 set_target_properties(pcl_simplex_core PROPERTIES EXPORT_NAME core)

@@ -1,0 +1,105 @@
+/**
+ * \file reconstruction.h
+ * \brief The whole fit: initial mesh, coarse-to-fine schedule, convergence (PCL-free).
+ *
+ * Schedule (Delingette 1994, §5): level 0 deforms a coarse initial mesh with a high rigidity and a
+ * large attraction distance D, for a smooth, stable approach. Every following level refines the
+ * mesh (uniform 1-to-4 through the dual triangulation), lowers the rigidity toward its minimum and
+ * shrinks D toward its final value. A level ends when the mean displacement stays below
+ * convergence x mean edge length, or at the iteration cap.
+ */
+#pragma once
+
+#include <pcl_simplex/core/closest_point.h>
+#include <pcl_simplex/core/deformation.h>
+#include <pcl_simplex/core/simplex_mesh.h>
+
+#include <functional>
+#include <vector>
+
+namespace pcl_simplex {
+
+/** \brief Parameters of reconstructSurface(). Distances are fractions of the data's bounding-box diagonal. */
+struct ReconstructionParams
+{
+  /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), >= 20. */
+  int initial_vertices = 980;
+  /** \brief Upper bound on the final vertex count: the mesh is refined while 4 V <= max_vertices. */
+  int max_vertices = 20000;
+  /** \brief Iteration cap of each level, >= 1. */
+  int iterations = 300;
+  /** \brief Internal-force gain, (0, 1]. */
+  double alpha = 0.3;
+  /** \brief External-force gain, [0, 1]. */
+  double beta = 0.6;
+  /** \brief Damping gamma, (0, 1]. */
+  double damping = 0.65;
+  /** \brief Rigidity (rings) of level 0; lowered to min_rigidity at the last level. */
+  int rigidity = 4;
+  /** \brief Rigidity of the last level, >= 1. */
+  int min_rigidity = 1;
+  /** \brief Final attraction distance D, as a fraction of the bounding-box diagonal, (0, 1]. */
+  double distance = 0.02;
+  /** \brief Attraction distance of level 0, as a fraction of the diagonal, >= distance. */
+  double initial_distance = 0.5;
+  /** \brief A level has converged when mean displacement < convergence x mean edge length. */
+  double convergence = 2e-3;
+  /** \brief Shape constraint of the internal force. */
+  ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
+  /** \brief OpenMP threads, 0 = default. */
+  int threads = 0;
+  /** \brief Throws InvalidInputError naming the first parameter out of range. */
+  void validate() const;
+};
+
+/** \brief Progress of a fit, passed to the callback after every iteration. */
+struct ProgressInfo
+{
+  int iteration = 0;        ///< iterations done so far (all levels)
+  int level = 0;            ///< refinement level
+  int levels = 1;           ///< number of levels of this run
+  int stage = 1;            ///< 1: rigid approach (level 0), 2: refinement levels
+  std::size_t vertices = 0;
+  double residual = 0;      ///< mean vertex-to-data distance
+  double displacement = 0;  ///< mean displacement / mean edge length
+};
+/** \brief Return false to cancel the fit (the current mesh is returned, cancelled = true). */
+using ProgressCallback = std::function<bool(const ProgressInfo&)>;
+
+/** \brief Result of reconstructSurface(). */
+struct ReconstructionResult
+{
+  SimplexMesh mesh;
+  int iterations = 0;
+  int levels = 0;
+  bool cancelled = false;
+  double mean_distance = 0;  ///< mean vertex-to-closest-data distance (absolute units)
+  double max_distance = 0;
+};
+
+/** \brief Axis-aligned bounds of a point set. */
+struct Bounds
+{
+  Vec3 min{0, 0, 0}, max{0, 0, 0};
+  double diagonal() const { return norm(max - min); }
+  Vec3 center() const { return 0.5 * (min + max); }
+};
+/** \brief Bounds of points. \throw InvalidInputError when empty or not finite. */
+Bounds computeBounds(const std::vector<Vec3>& points);
+
+/** \brief Geodesic sphere enclosing points: centre of the bounding box, radius 1.05 x the largest
+  * distance to it; vertex count 20 n^2 nearest to vertices. */
+SimplexMesh enclosingSphere(const std::vector<Vec3>& points, int vertices);
+
+/** \brief Fit a simplex mesh to points.
+  * \param[in] points finite data points (>= 4, non-zero extent)
+  * \param[in] query closest-point search over the same points
+  * \param[in] params schedule and force parameters
+  * \param[in] initial optional closed initial mesh (default: enclosingSphere)
+  * \param[in] progress optional callback; returning false cancels
+  * \throw InvalidInputError for bad data or parameters; NumericalError if the solver breaks down */
+ReconstructionResult reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& query,
+                                        const ReconstructionParams& params, const SimplexMesh* initial = nullptr,
+                                        const ProgressCallback& progress = {});
+
+} // namespace pcl_simplex

@@ -1,0 +1,164 @@
+#pragma once
+
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/mesh_conversion.h>
+#include <pcl_simplex/search_closest_point.h>
+#include <pcl_simplex/simplex_mesh_reconstruction.h>
+
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/search/kdtree.h>
+
+#include <cmath>
+
+namespace pcl {
+
+template <typename PointInT>
+bool
+SimplexMeshReconstruction<PointInT>::setInitialMesh(const pcl::PolygonMesh& mesh)
+{
+  try {
+    initial_ = std::make_shared<pcl_simplex::SimplexMesh>(pcl_simplex::simplexMeshFromPolygonMesh(mesh));
+    return true;
+  } catch (const std::exception& e) {
+    PCL_ERROR("[pcl::%s::setInitialMesh] %s\n", getClassName().c_str(), e.what());
+    initial_.reset();
+    return false;
+  }
+}
+
+template <typename PointInT>
+bool
+SimplexMeshReconstruction<PointInT>::fit()
+{
+  if (input_->empty()) {
+    PCL_ERROR("[pcl::%s::reconstruct] The input cloud is empty.\n", getClassName().c_str());
+    return false;
+  }
+  try {
+    params_.validate();
+  } catch (const std::exception& e) {
+    PCL_ERROR("[pcl::%s::reconstruct] Invalid parameter: %s\n", getClassName().c_str(), e.what());
+    return false;
+  }
+  // Finite points among the user's indices (all points when none were set).
+  pcl::IndicesPtr finite(new pcl::Indices);
+  std::vector<pcl_simplex::Vec3> points;
+  // initCompute() has set indices_ (to all points when the user set none).
+  const std::size_t n = indices_->size();
+  finite->reserve(n);
+  points.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const pcl::index_t i = (*indices_)[k];
+    if (i < 0 || static_cast<std::size_t>(i) >= input_->size())
+      continue;
+    const PointInT& p = (*input_)[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      continue;
+    finite->push_back(i);
+    points.push_back({p.x, p.y, p.z});
+  }
+  if (points.size() < 4) {
+    PCL_ERROR("[pcl::%s::reconstruct] Only %zu finite input points; at least 4 are needed.\n", getClassName().c_str(),
+              points.size());
+    return false;
+  }
+  try {
+    KdTreePtr search = tree_;
+    if (!search)
+      search.reset(new pcl::search::KdTree<PointInT>(false)); // KdTreeFLANN, also for organized clouds
+    search->setInputCloud(input_, finite);
+    pcl_simplex::SearchClosestPoint<PointInT> query(search, input_, points.size());
+    pcl_simplex::ProgressCallback cb;
+    if (progress_)
+      cb = [this](const pcl_simplex::ProgressInfo& info) { return progress_(info.iteration, info.stage, info.residual); };
+    result_ = pcl_simplex::reconstructSurface(points, query, params_, initial_.get(), cb);
+  } catch (const std::exception& e) {
+    PCL_ERROR("[pcl::%s::reconstruct] %s\n", getClassName().c_str(), e.what());
+    result_ = {};
+    return false;
+  }
+  return true;
+}
+
+template <typename PointInT>
+void
+SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PolygonMesh& output)
+{
+  output.polygons.clear();
+  output.cloud = pcl::PCLPointCloud2();
+  if (input_)
+    output.header = input_->header;
+  // PCL 1.13's base reconstruct() dereferences input_ before any check; guard it here.
+  if (!input_) {
+    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
+    return;
+  }
+  if (!this->initCompute()) {
+    PCL_ERROR("[pcl::%s::reconstruct] Invalid input cloud or indices.\n", getClassName().c_str());
+    return;
+  }
+  if (!fit()) {
+    this->deinitCompute();
+    return;
+  }
+  performReconstruction(output);
+  this->deinitCompute();
+}
+
+template <typename PointInT>
+void
+SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PointCloud<PointInT>& points, std::vector<pcl::Vertices>& polygons)
+{
+  points.clear();
+  polygons.clear();
+  if (input_)
+    points.header = input_->header;
+  // PCL 1.13's base reconstruct() dereferences input_ before any check; guard it here.
+  if (!input_) {
+    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
+    return;
+  }
+  if (!this->initCompute()) {
+    PCL_ERROR("[pcl::%s::reconstruct] Invalid input cloud or indices.\n", getClassName().c_str());
+    return;
+  }
+  if (!fit()) {
+    this->deinitCompute();
+    return;
+  }
+  performReconstruction(points, polygons);
+  this->deinitCompute();
+}
+
+template <typename PointInT>
+void
+SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& output)
+{
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output);
+}
+
+template <typename PointInT>
+void
+SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<PointInT>& points,
+                                                           std::vector<pcl::Vertices>& polygons)
+{
+  pcl::PolygonMesh mesh;
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  pcl::fromPCLPointCloud2(mesh.cloud, xyz);
+  points.resize(xyz.size());
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    points[i] = PointInT();
+    points[i].x = xyz[i].x;
+    points[i].y = xyz[i].y;
+    points[i].z = xyz[i].z;
+  }
+  points.width = static_cast<std::uint32_t>(xyz.size());
+  points.height = 1;
+  points.is_dense = true;
+  polygons = std::move(mesh.polygons);
+}
+
+} // namespace pcl

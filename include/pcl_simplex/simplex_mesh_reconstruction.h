@@ -1,0 +1,133 @@
+/**
+ * \file simplex_mesh_reconstruction.h
+ * \brief pcl::SimplexMeshReconstruction: surface reconstruction by a deformable 2-simplex mesh
+ *        (Delingette 1994), on the pcl::SurfaceReconstruction API.
+ *
+ * \code
+ * pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
+ * simplex.setInputCloud (cloud);        // no normals needed
+ * simplex.setMaxVertices (20000);
+ * pcl::PolygonMesh mesh;
+ * simplex.reconstruct (mesh);           // closed, consistently oriented triangle mesh
+ * \endcode
+ *
+ * Errors never throw into user code: bad input or parameters print PCL_ERROR and leave an empty
+ * output. Non-finite points are skipped; indices set with setIndices are respected. The search
+ * method set with setSearchMethod is used; otherwise a pcl::search::KdTree (KdTreeFLANN), even on
+ * organized clouds.
+ */
+#pragma once
+
+#include <pcl_simplex/core/reconstruction.h>
+#include <pcl_simplex/core/simplex_mesh.h>
+
+#include <pcl/surface/reconstruction.h>
+
+#include <functional>
+#include <memory>
+
+namespace pcl {
+
+/** \brief Deformable simplex-mesh surface reconstruction.
+  * \ingroup surface */
+template <typename PointInT>
+class SimplexMeshReconstruction : public SurfaceReconstruction<PointInT>
+{
+public:
+  using Ptr = shared_ptr<SimplexMeshReconstruction<PointInT>>;
+  using ConstPtr = shared_ptr<const SimplexMeshReconstruction<PointInT>>;
+  using SurfaceReconstruction<PointInT>::reconstruct;
+  using KdTree = pcl::search::Search<PointInT>;
+  using KdTreePtr = typename KdTree::Ptr;
+  /** \brief Progress callback (iteration, stage 1 or 2, mean vertex-to-data distance); return false to cancel. */
+  using ProgressCallback = std::function<bool(int iteration, int stage, double residual)>;
+
+  SimplexMeshReconstruction() { this->check_tree_ = false; }
+  ~SimplexMeshReconstruction() override = default;
+
+  /** \brief Reconstruct a triangle (or, with setOutputPolygons, a simplex-polygon) mesh. */
+  void reconstruct(pcl::PolygonMesh& output) override;
+  /** \brief Reconstruct into a cloud of the mesh's vertices and its polygons. */
+  void reconstruct(pcl::PointCloud<PointInT>& points, std::vector<pcl::Vertices>& polygons) override;
+
+  /** \brief Vertices of the initial geodesic sphere (default 980 = 20 * 7^2). */
+  inline void setInitialVertices(int n) { params_.initial_vertices = n; }
+  inline int getInitialVertices() const { return params_.initial_vertices; }
+  /** \brief Upper bound on the output vertex count (default 20000). */
+  inline void setMaxVertices(int n) { params_.max_vertices = n; }
+  inline int getMaxVertices() const { return params_.max_vertices; }
+  /** \brief Iteration cap of each refinement level (default 300). */
+  inline void setIterations(int n) { params_.iterations = n; }
+  inline int getIterations() const { return params_.iterations; }
+  /** \brief Internal-force gain alpha in (0, 1] (default 0.3). */
+  inline void setAlpha(double a) { params_.alpha = a; }
+  inline double getAlpha() const { return params_.alpha; }
+  /** \brief External-force gain beta in [0, 1] (default 0.6). */
+  inline void setBeta(double b) { params_.beta = b; }
+  inline double getBeta() const { return params_.beta; }
+  /** \brief Damping gamma in (0, 1] (default 0.65). */
+  inline void setDamping(double g) { params_.damping = g; }
+  inline double getDamping() const { return params_.damping; }
+  /** \brief Rigidity (rings of mean-curvature averaging) of the first stage (default 4). */
+  inline void setRigidity(int r) { params_.rigidity = r; }
+  inline int getRigidity() const { return params_.rigidity; }
+  /** \brief Rigidity of the last level (default 1). */
+  inline void setMinRigidity(int r) { params_.min_rigidity = r; }
+  inline int getMinRigidity() const { return params_.min_rigidity; }
+  /** \brief Final attraction distance D as a fraction of the bounding-box diagonal (default 0.02). */
+  inline void setDistance(double d) { params_.distance = d; }
+  inline double getDistance() const { return params_.distance; }
+  /** \brief First-stage attraction distance as a fraction of the diagonal (default 0.5). */
+  inline void setInitialDistance(double d) { params_.initial_distance = d; }
+  inline double getInitialDistance() const { return params_.initial_distance; }
+  /** \brief Convergence threshold on mean displacement / mean edge length (default 2e-3). */
+  inline void setConvergence(double c) { params_.convergence = c; }
+  inline double getConvergence() const { return params_.convergence; }
+  /** \brief OpenMP threads, 0 = default (default 0). */
+  inline void setNumberOfThreads(int n) { params_.threads = n; }
+  inline int getNumberOfThreads() const { return params_.threads; }
+  /** \brief All parameters at once (the core struct). */
+  inline void setParameters(const pcl_simplex::ReconstructionParams& p) { params_ = p; }
+  inline const pcl_simplex::ReconstructionParams& getParameters() const { return params_; }
+  /** \brief Output the simplex faces as polygons instead of triangles (default false). */
+  inline void setOutputPolygons(bool polygons) { output_polygons_ = polygons; }
+  inline bool getOutputPolygons() const { return output_polygons_; }
+  /** \brief Start from a closed triangle mesh (converted to its dual) instead of a sphere.
+    * \return false (with PCL_ERROR) when the mesh is not closed, manifold and consistently oriented. */
+  bool setInitialMesh(const pcl::PolygonMesh& mesh);
+  /** \brief Start from a simplex mesh. */
+  inline void setInitialMesh(const pcl_simplex::SimplexMesh& mesh) { initial_ = std::make_shared<pcl_simplex::SimplexMesh>(mesh); }
+  /** \brief Back to the default enclosing sphere. */
+  inline void clearInitialMesh() { initial_.reset(); }
+  /** \brief Called after every iteration; returning false cancels (the current mesh is output). */
+  inline void setProgressCallback(ProgressCallback cb) { progress_ = std::move(cb); }
+
+  /** \brief The simplex mesh of the last successful reconstruction. */
+  inline const pcl_simplex::SimplexMesh& getSimplexMesh() const { return result_.mesh; }
+  /** \brief Iterations, levels and final distances of the last reconstruction. */
+  inline const pcl_simplex::ReconstructionResult& getResult() const { return result_; }
+
+protected:
+  using SurfaceReconstruction<PointInT>::input_;
+  using SurfaceReconstruction<PointInT>::indices_;
+  using SurfaceReconstruction<PointInT>::tree_;
+
+  std::string getClassName() const override { return "SimplexMeshReconstruction"; }
+  /** \brief Fits the mesh; on failure prints PCL_ERROR and returns false. */
+  bool fit();
+  void performReconstruction(pcl::PolygonMesh& output) override;
+  void performReconstruction(pcl::PointCloud<PointInT>& points, std::vector<pcl::Vertices>& polygons) override;
+
+private:
+  pcl_simplex::ReconstructionParams params_;
+  bool output_polygons_ = false;
+  std::shared_ptr<pcl_simplex::SimplexMesh> initial_;
+  ProgressCallback progress_;
+  pcl_simplex::ReconstructionResult result_;
+};
+
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_simplex/impl/simplex_mesh_reconstruction.hpp>
+#endif

@@ -1,0 +1,273 @@
+#include <pcl_simplex/core/deformation.h>
+#include <pcl_simplex/core/errors.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace pcl_simplex {
+
+namespace {
+
+void
+requireRange(double value, double lo, double hi, bool lo_open, const char* name)
+{
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (!ok)
+    throw InvalidInputError(std::string(name) + " = " + std::to_string(value) + ", expected a value in " +
+                            (lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+constexpr std::uint8_t kNoContour = 255;
+constexpr double kMaxFootRatio = 0.95; // d / r used in the reference height
+constexpr double kMaxStepOverReferenceEdge = 2.0;
+
+} // namespace
+
+void
+DeformationParams::validate() const
+{
+  requireRange(alpha, 0.0, 1.0, false, "alpha");
+  requireRange(beta, 0.0, 1.0, false, "beta");
+  requireRange(damping, 0.0, 1.0, true, "damping");
+  requireRange(distance, 0.0, 1e300, false, "distance D");
+  requireRange(cutoff, 1.0, 100.0, false, "cutoff");
+  requireRange(max_step, 0.0, 1.0, true, "max_step");
+  if (rigidity < 1 || rigidity > 64)
+    throw InvalidInputError("rigidity = " + std::to_string(rigidity) + ", expected an integer in [1, 64]");
+}
+
+double
+stiffness(double x)
+{
+  if (x <= 1.0)
+    return 1.0;
+  const double t = x - 1.0;
+  return std::exp(-8.0 * t * t);
+}
+
+void
+DeformationState::reset(const SimplexMesh& mesh)
+{
+  const std::size_t n = mesh.vertexCapacity();
+  previous = mesh.positions();
+  alpha_weight.assign(n, 1.0);
+  beta_weight.assign(n, 1.0);
+  reference_eps.assign(n, {{1.0 / 3, 1.0 / 3, 1.0 / 3}});
+  reference_phi.assign(n, 0.0);
+  // Contour vertices: two neighbours on the contour, one inside. Spacing along the contour only,
+  // so the contour does not shrink toward the interior (1-simplex normal continuity).
+  for (VertexId v : mesh.vertices())
+    for (int i = 0; i < 3; ++i)
+      if (mesh.isBoundary(mesh.vertexFace(v, i))) {
+        auto& e = reference_eps[v.idx()];
+        e[i] = 0.5;
+        e[(i + 1) % 3] = 0.5;
+        e[(i + 2) % 3] = 0.0;
+      }
+}
+
+void
+DeformationState::captureReferenceShape(const SimplexMesh& mesh)
+{
+  SimplexGeometry g;
+  computeGeometry(mesh, g);
+  reference_phi = g.phi;
+}
+
+Deformer::Deformer(SimplexMesh& mesh, DeformationState& state) : mesh_(mesh), state_(state)
+{
+  meshChanged();
+}
+
+void
+Deformer::setParams(const DeformationParams& params)
+{
+  params.validate();
+  const bool rings_changed = params.rigidity != params_.rigidity || neighborhoods_.offsets.empty();
+  params_ = params;
+  if (rings_changed && params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
+    neighborhoods_ = computeNeighborhoods(mesh_, params_.rigidity);
+}
+
+void
+Deformer::meshChanged()
+{
+  const std::size_t n = mesh_.vertexCapacity();
+  if (state_.previous.size() != n)
+    state_.reset(mesh_);
+  geometry_.resize(n);
+  target_h_.assign(n, 0.0);
+  internal_.assign(n, Vec3{0, 0, 0});
+  external_.assign(n, Vec3{0, 0, 0});
+  next_.assign(n, Vec3{0, 0, 0});
+  data_distance_.assign(n, -1.0);
+  contour_slot_.assign(n, kNoContour);
+  for (VertexId v : mesh_.vertices())
+    for (int i = 0; i < 3; ++i)
+      if (mesh_.isBoundary(mesh_.vertexFace(v, i)))
+        contour_slot_[v.idx()] = static_cast<std::uint8_t>(i);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (VertexId v : mesh_.vertices())
+    for (int i = 0; i < 3; ++i) {
+      sum += norm(mesh_.position(v) - mesh_.position(mesh_.neighbor(v, i)));
+      ++count;
+    }
+  reference_edge_ = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  neighborhoods_ = {};
+  if (params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
+    neighborhoods_ = computeNeighborhoods(mesh_, params_.rigidity);
+}
+
+void
+Deformer::computeTargetCurvature()
+{
+  const long n = static_cast<long>(mesh_.vertexCapacity());
+  const auto& H = geometry_.mean_curvature;
+  const auto& off = neighborhoods_.offsets;
+  const auto& idx = neighborhoods_.indices;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const std::uint32_t b = off[i], e = off[i + 1];
+    double sum = 0.0;
+    for (std::uint32_t k = b; k < e; ++k)
+      sum += H[idx[k]];
+    target_h_[i] = e > b ? sum / (e - b) : H[i];
+  }
+}
+
+StepReport
+Deformer::step()
+{
+  const long n = static_cast<long>(mesh_.vertexCapacity());
+  computeGeometry(mesh_, geometry_);
+  if (params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
+    computeTargetCurvature();
+  const auto& pos = mesh_.positions();
+  const auto& twin = mesh_.rawTwin();
+  const double keep = 1.0 - params_.damping;
+  const bool use_data = data_ != nullptr && params_.beta > 0.0 && params_.distance > 0.0;
+  const double D = params_.distance;
+  const double search_radius = params_.cutoff * D;
+  double sum_disp = 0, max_disp = 0, sum_edge = 0, sum_dist = 0, max_dist = 0;
+  long found = 0, clamped = 0, live = 0, non_finite = 0;
+
+#pragma omp parallel for schedule(static) reduction(+ : sum_disp, sum_edge, sum_dist, found, clamped, live, non_finite) \
+    reduction(max : max_disp, max_dist)
+  for (long i = 0; i < n; ++i) {
+    const std::size_t v = static_cast<std::size_t>(i);
+    if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+      continue;
+    ++live;
+    const Vec3& p = pos[v];
+    const Vec3& p1 = pos[twin[3 * v] / 3];
+    const Vec3& p2 = pos[twin[3 * v + 1] / 3];
+    const Vec3& p3 = pos[twin[3 * v + 2] / 3];
+    const double edge = (norm(p1 - p) + norm(p2 - p) + norm(p3 - p)) / 3.0;
+    sum_edge += edge;
+    const Vec3& nrm = geometry_.normal[v];
+    const bool degenerate = (geometry_.flags[v] & kDegenerateNeighbors) != 0;
+
+    // Internal force: tangential (reference metrics) + normal (reference simplex angle).
+    Vec3 f_int{0, 0, 0};
+    if (!degenerate) {
+      const auto& eps = geometry_.eps[v];
+      const auto& ref = state_.reference_eps[v];
+      f_int = (ref[0] - eps[0]) * p1 + (ref[1] - eps[1]) * p2 + (ref[2] - eps[2]) * p3;
+      const double r = geometry_.circle_radius[v];
+      const double d = geometry_.foot_distance[v];
+      const double phi = geometry_.phi[v];
+      const double h = geometry_.height[v];
+      // A vertex is on the big cap of its circumsphere only when |phi| > pi/2 with the foot inside
+      // the circumcircle; with d >= r, phi passes pi/2 for tiny heights, and the reference angle
+      // must then stay on the small-cap branch (else L jumps to its far root).
+      const bool big_cap = std::abs(phi) > kPi / 2 && d < r;
+      double phi_star = phi;
+      bool constrained = true;
+      switch (params_.constraint) {
+      case ShapeConstraint::NormalDiscontinuity:
+        constrained = false;
+        break;
+      case ShapeConstraint::NormalContinuity:
+        phi_star = 0.0;
+        break;
+      case ShapeConstraint::ShapeMemory:
+        phi_star = state_.reference_phi[v];
+        break;
+      case ShapeConstraint::MeanCurvatureContinuity: {
+        const double s = std::clamp(r * target_h_[v], -1.0, 1.0);
+        phi_star = std::asin(s);
+        if (big_cap)
+          phi_star = (phi > 0 ? kPi : -kPi) - phi_star; // keep the big-cap branch of phi
+        break;
+      }
+      }
+      if (contour_slot_[v] != kNoContour && params_.constraint != ShapeConstraint::ShapeMemory)
+        constrained = false; // contour vertices: no surface-normal constraint across the hole
+      if (constrained) {
+        // Normal force (L(r, d, phi*) - h) n; h = L(r, d, phi) whenever d < r. d is kept inside
+        // the circumcircle so that L stays on its near root.
+        const double target = lFunction(r, std::min(d, kMaxFootRatio * r), phi_star);
+        f_int += (target - h) * nrm;
+      }
+    }
+
+    // External force: closest data point, projected on the normal (eq. 7).
+    Vec3 f_ext{0, 0, 0};
+    double dist = -1.0;
+    if (use_data && !degenerate) {
+      Vec3 m;
+      if (data_->closest(p, search_radius, m)) {
+        const Vec3 pm = m - p;
+        dist = norm(pm);
+        f_ext = (stiffness(dist / D) * dot(pm, nrm)) * nrm;
+        ++found;
+        sum_dist += dist;
+        max_dist = std::max(max_dist, dist);
+      }
+    }
+    data_distance_[v] = dist;
+    internal_[v] = f_int;
+    external_[v] = f_ext;
+
+    Vec3 disp = keep * (p - state_.previous[v]) + (params_.alpha * state_.alpha_weight[v]) * f_int +
+                (params_.beta * state_.beta_weight[v]) * f_ext;
+    const double len = norm(disp);
+    // Bounded by the local edge length, and by the mesh's reference edge length so that growing
+    // edges cannot feed an exponential blow-up.
+    const double bound = params_.max_step * std::min(edge, kMaxStepOverReferenceEdge * reference_edge_);
+    if (len > bound) {
+      disp = disp * (bound / len);
+      ++clamped;
+    }
+    next_[v] = p + disp;
+    if (!isFinite(next_[v]))
+      ++non_finite;
+    const double moved = std::min(len, bound);
+    sum_disp += moved;
+    max_disp = std::max(max_disp, moved);
+  }
+  if (non_finite > 0)
+    throw NumericalError("deformation step produced " + std::to_string(non_finite) +
+                         " non-finite vertex positions (check the input data and parameters)");
+  auto& positions = mesh_.positions();
+  for (long i = 0; i < n; ++i) {
+    if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(i))))
+      continue;
+    state_.previous[i] = positions[i];
+    positions[i] = next_[i];
+  }
+  StepReport r;
+  const double count = live > 0 ? static_cast<double>(live) : 1.0;
+  r.mean_displacement = sum_disp / count;
+  r.max_displacement = max_disp;
+  r.mean_edge_length = sum_edge / count;
+  r.data_found = static_cast<std::size_t>(found);
+  r.mean_data_distance = found > 0 ? sum_dist / static_cast<double>(found) : 0.0;
+  r.max_data_distance = max_dist;
+  r.clamped = static_cast<std::size_t>(clamped);
+  return r;
+}
+
+} // namespace pcl_simplex

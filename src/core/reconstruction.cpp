@@ -1,0 +1,168 @@
+#include <pcl_simplex/core/builders.h>
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/reconstruction.h>
+#include <pcl_simplex/core/subdivision.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace pcl_simplex {
+
+namespace {
+
+void
+requireFraction(double value, double lo, double hi, const char* name)
+{
+  if (!std::isfinite(value) || !(value > lo) || !(value <= hi))
+    throw InvalidInputError(std::string(name) + " = " + std::to_string(value) + ", expected a value in (" +
+                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+} // namespace
+
+void
+ReconstructionParams::validate() const
+{
+  if (initial_vertices < 20 || initial_vertices > 5000000)
+    throw InvalidInputError("initial vertices = " + std::to_string(initial_vertices) + ", expected 20 to 5000000");
+  if (max_vertices < 20 || max_vertices > 50000000)
+    throw InvalidInputError("max vertices = " + std::to_string(max_vertices) + ", expected 20 to 50000000");
+  if (iterations < 1 || iterations > 1000000)
+    throw InvalidInputError("iterations = " + std::to_string(iterations) + ", expected 1 to 1000000");
+  if (rigidity < 1 || rigidity > 64)
+    throw InvalidInputError("rigidity = " + std::to_string(rigidity) + ", expected 1 to 64");
+  if (min_rigidity < 1 || min_rigidity > rigidity)
+    throw InvalidInputError("min rigidity = " + std::to_string(min_rigidity) + ", expected 1 to rigidity (" +
+                            std::to_string(rigidity) + ")");
+  requireFraction(distance, 0.0, 1.0, "distance");
+  requireFraction(initial_distance, 0.0, 10.0, "initial distance");
+  if (initial_distance < distance)
+    throw InvalidInputError("initial distance = " + std::to_string(initial_distance) + ", expected >= distance (" +
+                            std::to_string(distance) + ")");
+  requireFraction(convergence, 0.0, 1.0, "convergence");
+  if (threads < 0 || threads > 1024)
+    throw InvalidInputError("threads = " + std::to_string(threads) + ", expected 0 (default) to 1024");
+  DeformationParams d;
+  d.alpha = alpha;
+  d.beta = beta;
+  d.damping = damping;
+  d.validate();
+}
+
+Bounds
+computeBounds(const std::vector<Vec3>& points)
+{
+  if (points.empty())
+    throw InvalidInputError("no data points");
+  Bounds b{points[0], points[0]};
+  for (const Vec3& p : points) {
+    if (!isFinite(p))
+      throw InvalidInputError("data point is not finite");
+    b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
+    b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
+  }
+  return b;
+}
+
+SimplexMesh
+enclosingSphere(const std::vector<Vec3>& points, int vertices)
+{
+  const Bounds b = computeBounds(points);
+  const Vec3 c = b.center();
+  double radius = 0.0;
+  for (const Vec3& p : points)
+    radius = std::max(radius, norm(p - c));
+  if (!(radius > 0.0))
+    throw InvalidInputError("the data has zero extent (all points coincide)");
+  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(vertices / 20.0))));
+  return geodesicSphere(n, 1.05 * radius, c);
+}
+
+ReconstructionResult
+reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& query, const ReconstructionParams& params,
+                   const SimplexMesh* initial, const ProgressCallback& progress)
+{
+  params.validate();
+  if (points.size() < 4)
+    throw InvalidInputError("only " + std::to_string(points.size()) + " data points, expected at least 4");
+  const Bounds bounds = computeBounds(points);
+  const double diag = bounds.diagonal();
+  if (!(diag > 0.0))
+    throw InvalidInputError("the data has zero extent (all points coincide)");
+#ifdef _OPENMP
+  const int saved_threads = omp_get_max_threads();
+  if (params.threads > 0)
+    omp_set_num_threads(params.threads);
+#endif
+
+  ReconstructionResult result;
+  if (initial) {
+    if (!initial->isClosed() && params.max_vertices >= 4 * static_cast<int>(initial->numVertices()))
+      throw InvalidInputError("the initial mesh is open; refinement levels need a closed mesh (set max vertices "
+                              "below 4x its vertex count)");
+    result.mesh = *initial;
+  }
+  else
+    result.mesh = enclosingSphere(points, params.initial_vertices);
+
+  int levels = 1;
+  for (std::size_t v = result.mesh.numVertices(); 4 * v <= static_cast<std::size_t>(params.max_vertices); v *= 4)
+    ++levels;
+  result.levels = levels;
+
+  DeformationState state;
+  int total = 0;
+  for (int level = 0; level < levels && !result.cancelled; ++level) {
+    if (level > 0)
+      result.mesh = subdivide(result.mesh);
+    state.reset(result.mesh);
+    const double t = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
+    DeformationParams dp;
+    dp.alpha = params.alpha;
+    dp.beta = params.beta;
+    dp.damping = params.damping;
+    dp.constraint = params.constraint;
+    dp.rigidity = static_cast<int>(std::lround(params.rigidity + t * (params.min_rigidity - params.rigidity)));
+    dp.distance = diag * params.initial_distance * std::pow(params.distance / params.initial_distance, t);
+    Deformer deformer(result.mesh, state);
+    deformer.setParams(dp);
+    deformer.setData(&query);
+    int calm = 0;
+    for (int it = 0; it < params.iterations; ++it) {
+      const StepReport r = deformer.step();
+      ++total;
+      result.mean_distance = r.mean_data_distance;
+      result.max_distance = r.max_data_distance;
+      const double rel = r.mean_edge_length > 0 ? r.mean_displacement / r.mean_edge_length : 0.0;
+      calm = rel < params.convergence ? calm + 1 : 0;
+      if (progress) {
+        ProgressInfo info;
+        info.iteration = total;
+        info.level = level;
+        info.levels = levels;
+        info.stage = level == 0 ? 1 : 2;
+        info.vertices = result.mesh.numVertices();
+        info.residual = r.mean_data_distance;
+        info.displacement = rel;
+        if (!progress(info)) {
+          result.cancelled = true;
+          break;
+        }
+      }
+      if (calm >= 5 && it >= 10)
+        break;
+    }
+  }
+  result.iterations = total;
+#ifdef _OPENMP
+  omp_set_num_threads(saved_threads);
+#endif
+  return result;
+}
+
+} // namespace pcl_simplex

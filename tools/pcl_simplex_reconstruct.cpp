@@ -1,0 +1,222 @@
+/** \file pcl_simplex_reconstruct.cpp
+ *  \brief Reconstruct a closed surface from a point cloud (no normals needed) with a deformable
+ *         simplex mesh; pcl_tools style. */
+#include "tool_io.h"
+
+#include <pcl_simplex/simplex_mesh_reconstruction.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+
+#include <chrono>
+#include <cstdio>
+
+using namespace pcl::console;
+
+namespace {
+
+void
+printHelp(const char* name)
+{
+  const pcl_simplex::ReconstructionParams d;
+  print_error("Syntax is: %s input.{pcd,ply} output.{ply,vtk,obj} <options>\n", name);
+  print_info("  Fits a closed 2-simplex mesh to the points (Delingette 1994). Normals are not needed.\n");
+  print_info("  where options are:\n");
+  print_info("    -vertices N          : vertices of the initial sphere (default: %d)\n", d.initial_vertices);
+  print_info("    -max_vertices N      : upper bound on the output vertices; refine while 4V <= N (default: %d)\n",
+             d.max_vertices);
+  print_info("    -iterations N        : iteration cap per refinement level (default: %d)\n", d.iterations);
+  print_info("    -alpha A             : internal-force gain in (0,1] (default: %g)\n", d.alpha);
+  print_info("    -beta B              : external-force gain in [0,1] (default: %g)\n", d.beta);
+  print_info("    -damping G           : damping in (0,1] (default: %g)\n", d.damping);
+  print_info("    -rigidity R          : rigidity (rings) of the first stage (default: %d)\n", d.rigidity);
+  print_info("    -min_rigidity R      : rigidity of the last level (default: %d)\n", d.min_rigidity);
+  print_info("    -distance D          : final attraction distance, fraction of the bbox diagonal (default: %g)\n",
+             d.distance);
+  print_info("    -initial_distance D  : first-stage attraction distance, fraction of the diagonal (default: %g)\n",
+             d.initial_distance);
+  print_info("    -convergence C       : stop a level when mean displacement < C x edge length (default: %g)\n",
+             d.convergence);
+  print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
+  print_info("    -init mesh.{ply,vtk,obj} : closed triangle mesh to start from instead of a sphere\n");
+  print_info("    -polygons            : write the simplex faces as polygons instead of triangles\n");
+  print_info("    -quiet               : no progress bar\n");
+}
+
+const char* const kValueOptions[] = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
+                                     "-damping", "-rigidity", "-min_rigidity", "-distance", "-initial_distance",
+                                     "-convergence", "-threads", "-init"};
+const char* const kSwitches[] = {"-polygons", "-quiet", "-h", "--help"};
+
+bool
+isValueOption(const std::string& a)
+{
+  for (const char* k : kValueOptions)
+    if (a == k)
+      return true;
+  return false;
+}
+
+bool
+isSwitch(const std::string& a)
+{
+  for (const char* k : kSwitches)
+    if (a == k)
+      return true;
+  return false;
+}
+
+/** Parse a numeric option strictly: a present option without a readable value is an error. */
+template <typename T>
+bool
+parseChecked(int argc, char** argv, const char* opt, T& value)
+{
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) != opt)
+      continue;
+    if (i + 1 >= argc) {
+      print_error("Option %s needs a value\n", opt);
+      return false;
+    }
+    const std::string text = argv[i + 1];
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end == text.c_str() || *end != '\0') {
+      print_error("Option %s: cannot read '%s' as a number\n", opt, text.c_str());
+      return false;
+    }
+    value = static_cast<T>(v);
+  }
+  return true;
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  if (find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
+    printHelp(argv[0]);
+    return 0;
+  }
+  print_info("Reconstruct a surface with a deformable simplex mesh. For more information, use: %s -h\n", argv[0]);
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (isValueOption(a)) {
+      ++i;
+      continue;
+    }
+    if (isSwitch(a))
+      continue;
+    if (!a.empty() && a[0] == '-') {
+      print_error("Unknown option %s (see -h)\n", a.c_str());
+      return 1;
+    }
+    positional.push_back(a);
+  }
+  if (positional.size() != 2) {
+    print_error("Expected one input and one output file, got %zu file arguments (see -h)\n", positional.size());
+    return 1;
+  }
+  const std::string input = positional[0], output = positional[1];
+  const std::string out_ext = pcl_simplex::tools::extension(output);
+  if (out_ext != ".ply" && out_ext != ".vtk" && out_ext != ".obj") {
+    print_error("Output must be .ply, .vtk or .obj, got '%s'\n", output.c_str());
+    return 1;
+  }
+
+  pcl_simplex::ReconstructionParams p;
+  if (!parseChecked(argc, argv, "-vertices", p.initial_vertices) ||
+      !parseChecked(argc, argv, "-max_vertices", p.max_vertices) ||
+      !parseChecked(argc, argv, "-iterations", p.iterations) || !parseChecked(argc, argv, "-alpha", p.alpha) ||
+      !parseChecked(argc, argv, "-beta", p.beta) || !parseChecked(argc, argv, "-damping", p.damping) ||
+      !parseChecked(argc, argv, "-rigidity", p.rigidity) ||
+      !parseChecked(argc, argv, "-min_rigidity", p.min_rigidity) ||
+      !parseChecked(argc, argv, "-distance", p.distance) ||
+      !parseChecked(argc, argv, "-initial_distance", p.initial_distance) ||
+      !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads))
+    return 1;
+  if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
+    p.min_rigidity = p.rigidity;
+  try {
+    p.validate();
+  } catch (const std::exception& e) {
+    print_error("Invalid parameter: %s\n", e.what());
+    return 1;
+  }
+  const bool quiet = find_switch(argc, argv, "-quiet");
+
+  TicToc total;
+  total.tic();
+  pcl::PCLPointCloud2 blob;
+  print_highlight("Loading ");
+  print_value("%s\n", input.c_str());
+  if (!pcl_simplex::tools::loadCloud(input, blob))
+    return 1;
+  int xyz_fields = 0;
+  for (const auto& f : blob.fields)
+    xyz_fields += (f.name == "x" || f.name == "y" || f.name == "z") ? 1 : 0;
+  if (xyz_fields != 3) {
+    print_error("Input %s has no x, y, z fields\n", input.c_str());
+    return 1;
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::fromPCLPointCloud2(blob, *cloud);
+  print_info("  %zu points\n", cloud->size());
+
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
+  simplex.setParameters(p);
+  simplex.setOutputPolygons(find_switch(argc, argv, "-polygons"));
+  std::string init;
+  if (parse_argument(argc, argv, "-init", init) >= 0) {
+    pcl::PolygonMesh init_mesh;
+    if (!pcl_simplex::tools::loadMesh(init, init_mesh) || !simplex.setInitialMesh(init_mesh))
+      return 1;
+  }
+  simplex.setInputCloud(cloud);
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  bool drew = false;
+  if (!quiet)
+    simplex.setProgressCallback([&](int iteration, int stage, double residual) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
+        last = now;
+        drew = true;
+        std::fprintf(stderr, "\r  [stage %d] iteration %5d  mean distance %.4g   ", stage, iteration, residual);
+      }
+      return true;
+    });
+  TicToc tt;
+  tt.tic();
+  print_highlight("Reconstructing ");
+  print_info("(up to %d vertices)\n", p.max_vertices);
+  pcl::PolygonMesh mesh;
+  simplex.reconstruct(mesh);
+  if (drew)
+    std::fprintf(stderr, "\n");
+  if (mesh.polygons.empty()) {
+    print_error("Reconstruction failed (see the error above)\n");
+    return 2;
+  }
+  const double fit_ms = tt.toc();
+  if (!pcl_simplex::tools::saveMeshAtomically(output, mesh))
+    return 1;
+  const auto& r = simplex.getResult();
+  print_highlight("Saved ");
+  print_value("%s", output.c_str());
+  print_info(": ");
+  print_value("%zu", r.mesh.numVertices());
+  print_info(" simplex vertices, ");
+  print_value("%zu", r.mesh.numSurfaceFaces());
+  print_info(" faces (%zu output vertices, %zu polygons)\n",
+             static_cast<std::size_t>(mesh.cloud.width) * mesh.cloud.height, mesh.polygons.size());
+  print_info("  iterations %d over %d levels, vertex-to-data distance mean %g, max %g\n", r.iterations, r.levels,
+             r.mean_distance, r.max_distance);
+  print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
+  return 0;
+}
