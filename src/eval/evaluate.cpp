@@ -1,0 +1,21 @@
+#include <pcl_simplex/eval/evaluate.h>
+
+namespace pcl_simplex {
+namespace eval {
+
+EvaluationReport
+evaluateReconstruction(const Mesh& reconstruction, const Mesh& reference,
+                       const EvaluationOptions& options, const TopologyOptions& topology_options,
+                       bool with_topology)
+{
+  EvaluationReport report;
+  report.distances = compareMeshes(reconstruction, reference, options);
+  if (with_topology) {
+    report.topology = computeTopology(reconstruction, topology_options);
+    report.topology_computed = true;
+  }
+  return report;
+}
+
+} // namespace eval
+} // namespace pcl_simplex

@@ -1,0 +1,278 @@
+#include <pcl_simplex/eval/bvh.h>
+#include <pcl_simplex/eval/metrics.h>
+#include <pcl_simplex/eval/sampling.h>
+
+#include "parallel.h"
+#include "vec_math.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace pcl_simplex {
+namespace eval {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kQueryChunk = 1024; // fixed chunking keeps results thread-count independent
+
+double
+secondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/** Triangles with a usable normal: twice-area > 1e-12 x the largest. */
+std::vector<std::uint32_t>
+nonDegenerateTriangles(const Mesh& mesh)
+{
+  std::vector<double> areas(mesh.triangles.size());
+  double largest = 0.0;
+  for (std::size_t t = 0; t < areas.size(); ++t) {
+    areas[t] = doubleArea(mesh, t);
+    if (std::isfinite(areas[t]))
+      largest = std::max(largest, areas[t]);
+  }
+  std::vector<std::uint32_t> ids;
+  ids.reserve(areas.size());
+  const double threshold = 1e-12 * largest;
+  for (std::size_t t = 0; t < areas.size(); ++t)
+    if (areas[t] > threshold)
+      ids.push_back(static_cast<std::uint32_t>(t));
+  return ids;
+}
+
+/** Distances (absolute) and closest triangles of queries against bvh. */
+void
+queryAll(const TriangleBvh& bvh, const std::vector<Point3>& queries, std::vector<double>& distances,
+         std::vector<std::uint32_t>* closest, int threads)
+{
+  const std::size_t n = queries.size();
+  distances.resize(n);
+  if (closest)
+    closest->resize(n);
+  const std::int64_t chunks = static_cast<std::int64_t>((n + kQueryChunk - 1) / kQueryChunk);
+#pragma omp parallel for schedule(dynamic, 4) num_threads(detail::threadCount(threads)) if (n > 4096)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kQueryChunk;
+    const std::size_t end = std::min(n, begin + kQueryChunk);
+    std::uint32_t hint = ClosestPointResult::kNoTriangle;
+    for (std::size_t i = begin; i < end; ++i) {
+      const ClosestPointResult r =
+          bvh.closestPoint(queries[i], std::numeric_limits<double>::infinity(), hint);
+      hint = r.triangle;
+      distances[i] = std::sqrt(r.squared_distance);
+      if (closest)
+        (*closest)[i] = r.triangle;
+    }
+  }
+}
+
+std::string
+checkMesh(const Mesh& mesh, const char* name)
+{
+  if (mesh.triangles.empty())
+    return std::string(name) + " has no triangles";
+  if (!isValidMesh(mesh))
+    return std::string(name) + " has out-of-range vertex indices or non-finite coordinates";
+  if (!(surfaceArea(mesh) > 0.0))
+    return std::string(name) + " has zero surface area";
+  return std::string();
+}
+
+/** One direction: samples of `from` against the index of `to`. */
+struct OneSided
+{
+  std::vector<double> distances; // normalised
+  double normal_sum = 0.0;
+};
+
+OneSided
+oneSided(const Mesh& from, const Mesh& to, const TriangleBvh& to_index, std::size_t count,
+         std::uint64_t seed, double inv_diag, int threads)
+{
+  OneSided out;
+  const SurfaceSamples samples = sampleSurface(from, count, seed, threads);
+  std::vector<std::uint32_t> closest;
+  queryAll(to_index, samples.points, out.distances, &closest, threads);
+  const std::int64_t n = static_cast<std::int64_t>(samples.points.size());
+  double normal_sum = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : normal_sum)                               \
+    num_threads(detail::threadCount(threads)) if (n > 20000)
+  for (std::int64_t i = 0; i < n; ++i) {
+    out.distances[i] *= inv_diag;
+    const Point3 a = faceNormal(from, samples.triangles[i]);
+    const Point3 b = faceNormal(to, closest[i]);
+    normal_sum += std::abs(detail::dot(a, b));
+  }
+  out.normal_sum = normal_sum;
+  return out;
+}
+
+double
+fractionWithin(const std::vector<double>& values, double tau)
+{
+  if (values.empty())
+    return kNaN;
+  std::size_t inside = 0;
+  for (double v : values)
+    inside += v <= tau ? 1 : 0;
+  return static_cast<double>(inside) / static_cast<double>(values.size());
+}
+
+} // namespace
+
+std::vector<double>
+defaultFScoreThresholds()
+{
+  return {0.005, 0.01};
+}
+
+double
+percentile(std::vector<double>& values, double q)
+{
+  if (values.empty())
+    return kNaN;
+  q = std::clamp(q, 0.0, 1.0);
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const double frac = pos - static_cast<double>(lo);
+  std::nth_element(values.begin(), values.begin() + lo, values.end());
+  const double v_lo = values[lo];
+  if (frac == 0.0 || lo + 1 >= values.size())
+    return v_lo;
+  // The next order statistic is the minimum of the upper part.
+  const double v_hi = *std::min_element(values.begin() + lo + 1, values.end());
+  return v_lo + frac * (v_hi - v_lo);
+}
+
+DistanceStatistics
+summarize(std::vector<double> values)
+{
+  DistanceStatistics s;
+  s.count = values.size();
+  if (values.empty()) {
+    s.mean = s.rms = s.median = s.p95 = s.max = kNaN;
+    return s;
+  }
+  double sum = 0.0, sum2 = 0.0, max = values.front();
+  for (double v : values) {
+    sum += v;
+    sum2 += v * v;
+    max = std::max(max, v);
+  }
+  const double n = static_cast<double>(values.size());
+  s.mean = sum / n;
+  s.rms = std::sqrt(sum2 / n);
+  s.max = max;
+  s.p95 = percentile(values, 0.95);
+  s.median = percentile(values, 0.5);
+  return s;
+}
+
+bool
+pointsToMeshDistances(const std::vector<Point3>& queries, const Mesh& mesh,
+                      std::vector<double>& distances, std::vector<std::uint32_t>* closest_triangles,
+                      int threads)
+{
+  if (!isValidMesh(mesh))
+    return false;
+  TriangleBvh bvh;
+  bvh.build(mesh, nonDegenerateTriangles(mesh));
+  if (bvh.empty())
+    return false;
+  queryAll(bvh, queries, distances, closest_triangles, threads);
+  return true;
+}
+
+MeshComparison
+compareMeshes(const Mesh& reconstruction, const Mesh& reference, const EvaluationOptions& options)
+{
+  const auto start = std::chrono::steady_clock::now();
+  MeshComparison result;
+  result.error = checkMesh(reconstruction, "reconstruction");
+  if (result.error.empty())
+    result.error = checkMesh(reference, "reference");
+  if (result.error.empty() && options.samples == 0)
+    result.error = "the number of samples must be positive";
+  result.diagonal = boundingBox(reference).diagonal();
+  if (result.error.empty() && !(result.diagonal > 0.0))
+    result.error = "reference bounding box has zero diagonal";
+  if (!result.error.empty()) {
+    result.accuracy = result.completeness = result.chamfer_l1 = result.hausdorff = result.hd95 =
+        result.normal_consistency = kNaN;
+    return result;
+  }
+  const double inv_diag = 1.0 / result.diagonal;
+
+  TriangleBvh reconstruction_index, reference_index;
+  reconstruction_index.build(reconstruction, nonDegenerateTriangles(reconstruction));
+  reference_index.build(reference, nonDegenerateTriangles(reference));
+
+  const OneSided acc = oneSided(reconstruction, reference, reference_index, options.samples,
+                                options.seed, inv_diag, options.threads);
+  const OneSided comp = oneSided(reference, reconstruction, reconstruction_index, options.samples,
+                                 options.seed + 1, inv_diag, options.threads);
+
+  for (double tau : options.fscore_thresholds) {
+    FScore f;
+    f.threshold = tau;
+    f.precision = fractionWithin(acc.distances, tau);
+    f.recall = fractionWithin(comp.distances, tau);
+    f.fscore = f.precision + f.recall > 0.0
+                   ? 2.0 * f.precision * f.recall / (f.precision + f.recall)
+                   : 0.0;
+    result.fscores.push_back(f);
+  }
+  result.normal_consistency = 0.5 * acc.normal_sum / static_cast<double>(acc.distances.size()) +
+                              0.5 * comp.normal_sum / static_cast<double>(comp.distances.size());
+  result.reconstruction_to_reference = summarize(acc.distances);
+  result.reference_to_reconstruction = summarize(comp.distances);
+  const DistanceStatistics& a = result.reconstruction_to_reference;
+  const DistanceStatistics& c = result.reference_to_reconstruction;
+  result.accuracy = a.mean;
+  result.completeness = c.mean;
+  result.chamfer_l1 = 0.5 * (a.mean + c.mean);
+  result.hausdorff = std::max(a.max, c.max);
+  result.hd95 = std::max(a.p95, c.p95);
+  result.valid = true;
+  result.seconds = secondsSince(start);
+  return result;
+}
+
+CloudDistance
+cloudToMeshDistance(const std::vector<Point3>& cloud, const Mesh& mesh,
+                    const EvaluationOptions& options)
+{
+  const auto start = std::chrono::steady_clock::now();
+  CloudDistance result;
+  result.error = checkMesh(mesh, "mesh");
+  std::vector<Point3> finite;
+  finite.reserve(cloud.size());
+  for (const Point3& p : cloud)
+    if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))
+      finite.push_back(p);
+  if (result.error.empty() && finite.empty())
+    result.error = "the point cloud has no finite point";
+  result.diagonal = boundingBox(finite).diagonal();
+  if (result.error.empty() && !(result.diagonal > 0.0))
+    result.error = "the point cloud's bounding box has zero diagonal";
+  if (!result.error.empty()) {
+    result.distance = summarize({});
+    return result;
+  }
+  std::vector<double> distances;
+  pointsToMeshDistances(finite, mesh, distances, nullptr, options.threads);
+  const double inv_diag = 1.0 / result.diagonal;
+  for (double& d : distances)
+    d *= inv_diag;
+  result.distance = summarize(std::move(distances));
+  result.valid = true;
+  result.seconds = secondsSince(start);
+  return result;
+}
+
+} // namespace eval
+} // namespace pcl_simplex

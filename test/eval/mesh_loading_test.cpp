@@ -1,0 +1,167 @@
+#include <pcl_simplex/eval/evaluate.h>
+#include <pcl_simplex/eval/mesh_loading.h>
+#include <pcl_simplex/eval/metrics.h>
+
+#include "test_meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+using namespace pcl_simplex::eval;
+
+namespace {
+
+std::string
+tempPath(const std::string& name)
+{
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir ? dir : "/tmp") + "/pcl_simplex_eval_" + name;
+}
+
+void
+writeFile(const std::string& path, const std::string& text)
+{
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// A unit square as one quad plus a triangle on top of one of its edges (apex (0.5, 1.5)).
+const char* kPly = "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                   "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 1.5 0\n4 0 1 2 3\n3 3 2 4\n";
+
+const char* kObj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 1.5 0\nf 1 2 3 4\nf 4 3 5\n";
+
+const char* kVtk = "# vtk DataFile Version 3.0\nsquare\nASCII\nDATASET POLYDATA\n"
+                   "POINTS 5 float\n0 0 0 1 0 0 1 1 0 0 1 0 0.5 1.5 0\n"
+                   "POLYGONS 2 9\n4 0 1 2 3\n3 3 2 4\n";
+
+void
+expectSquareWithRoof(const Mesh& m, const MeshLoadInfo& info)
+{
+  EXPECT_EQ(m.points.size(), 5u);
+  ASSERT_EQ(m.triangles.size(), 3u);
+  EXPECT_EQ(info.polygons, 2u);
+  EXPECT_EQ(info.fan_triangulated, 1u);
+  EXPECT_NEAR(surfaceArea(m), 1.25, 1e-7);
+}
+
+std::string
+sharedData(const std::string& relative)
+{
+  return std::string(PCL_SIMPLEX_SHARED_DATA_DIR) + "/" + relative;
+}
+
+bool
+exists(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
+
+} // namespace
+
+TEST(MeshLoading, PlyObjVtkWithFanTriangulation)
+{
+  const std::pair<const char*, const char*> files[] = {
+      {"square.ply", kPly}, {"square.obj", kObj}, {"square.vtk", kVtk}};
+  for (const auto& f : files) {
+    const std::string path = tempPath(f.first);
+    writeFile(path, f.second);
+    Mesh m;
+    std::string error;
+    MeshLoadInfo info;
+    ASSERT_TRUE(loadMesh(path, m, &error, true, &info)) << f.first << ": " << error;
+    SCOPED_TRACE(f.first);
+    expectSquareWithRoof(m, info);
+    std::remove(path.c_str());
+  }
+}
+
+TEST(MeshLoading, ErrorsAreReported)
+{
+  Mesh m;
+  std::string error;
+  EXPECT_FALSE(loadMesh(tempPath("does_not_exist.ply"), m, &error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos);
+
+  const std::string no_faces = tempPath("no_faces.ply");
+  writeFile(no_faces, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                      "y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+  EXPECT_FALSE(loadMesh(no_faces, m, &error));
+  EXPECT_FALSE(error.empty());
+
+  const std::string garbage = tempPath("garbage.ply");
+  writeFile(garbage, "this is not a mesh\n");
+  EXPECT_FALSE(loadMesh(garbage, m, &error));
+
+  const std::string wrong_ext = tempPath("mesh.xyz");
+  writeFile(wrong_ext, "0 0 0\n");
+  EXPECT_FALSE(loadMesh(wrong_ext, m, &error));
+  EXPECT_NE(error.find("unsupported"), std::string::npos);
+
+  // The PLY without faces is still a valid point cloud.
+  std::vector<Point3> points;
+  EXPECT_TRUE(loadPoints(no_faces, points, &error)) << error;
+  EXPECT_EQ(points.size(), 3u);
+  for (const auto& p : {no_faces, garbage, wrong_ext})
+    std::remove(p.c_str());
+}
+
+TEST(MeshLoading, PcdPoints)
+{
+  const std::string path = tempPath("points.pcd");
+  writeFile(path, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 8\nTYPE F F F\nCOUNT 1 1 1\n"
+                  "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+                  "1 2 3.25\n-1 0.5 0.125\n");
+  std::vector<Point3> points;
+  std::string error;
+  ASSERT_TRUE(loadPoints(path, points, &error)) << error;
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0], (Point3{{1, 2, 3.25}}));
+  EXPECT_EQ(points[1], (Point3{{-1, 0.5, 0.125}}));
+  std::remove(path.c_str());
+}
+
+TEST(SharedData, BunnyDecimationIsCloseToTheFullBunny)
+{
+  const std::string full = sharedData("stanford_bunny/reconstruction/bun_zipper.ply");
+  const std::string res2 = sharedData("stanford_bunny/reconstruction/bun_zipper_res2.ply");
+  if (!exists(full) || !exists(res2))
+    GTEST_SKIP() << "shared data not found under " << PCL_SIMPLEX_SHARED_DATA_DIR;
+  Mesh reference, decimated;
+  std::string error;
+  ASSERT_TRUE(loadMesh(full, reference, &error)) << error;
+  ASSERT_TRUE(loadMesh(res2, decimated, &error)) << error;
+  // Counts from the file headers (shared/data/README.md).
+  EXPECT_EQ(reference.triangles.size(), 69451u);
+  EXPECT_EQ(decimated.triangles.size(), 16301u);
+
+  const EvaluationReport r = evaluateReconstruction(decimated, reference);
+  ASSERT_TRUE(r.distances.valid) << r.distances.error;
+  const MeshComparison& c = r.distances;
+  // res2 is a ~4x decimation of the same surface: the distances are positive (the vertex sets
+  // differ) but small. Its mean edge is ~3.0 mm, 1.2 % of the 0.25 m diagonal; a chordal
+  // approximation deviates from a smooth surface by a fraction of its edge length (~k h^2 / 8), so
+  // we require the mean distance to stay below a quarter of the mean edge (3e-3) and the worst
+  // case below a few edges (5e-2).
+  EXPECT_GT(c.chamfer_l1, 1e-5);
+  EXPECT_LT(c.chamfer_l1, 3e-3);
+  EXPECT_LT(c.hausdorff, 0.05);
+  EXPECT_GT(c.normal_consistency, 0.9);
+  EXPECT_GT(c.fscores[1].fscore, 0.9);
+  EXPECT_NEAR(c.diagonal, 0.2502, 0.001); // bounding box 0.1557 x 0.1543 x 0.1207 m
+
+  // The bunny mesh is open at its base (README): boundary loops, not watertight.
+  const TopologyReport ref_topology = computeTopology(reference);
+  EXPECT_GT(ref_topology.boundary_loops, 0u);
+  EXPECT_FALSE(ref_topology.watertight);
+
+  // Against itself: zero.
+  EvaluationOptions options;
+  options.samples = 50000;
+  const MeshComparison self = compareMeshes(reference, reference, options);
+  EXPECT_LT(self.chamfer_l1, 1e-12);
+}
