@@ -5,6 +5,8 @@ add_executable(test_core
   core/test_builders.cpp
   core/test_geometry.cpp
   core/test_triangulation.cpp
+  core/test_topology_operators.cpp
+  core/test_adaptation.cpp
 )
 target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
 target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

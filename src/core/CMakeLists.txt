@@ -10,6 +10,8 @@ add_library(pcl_simplex_core
   deformation.cpp
   subdivision.cpp
   reconstruction.cpp
+  topology_operators.cpp
+  adaptation.cpp
 )
 add_library(pcl_simplex::core ALIAS pcl_simplex_core)
 set_target_properties(pcl_simplex_core PROPERTIES EXPORT_NAME core)

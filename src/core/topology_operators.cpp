@@ -1,0 +1,1 @@
+// placeholder: filled in by the adaptivity work (issue 4)
