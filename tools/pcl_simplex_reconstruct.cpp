@@ -40,6 +40,8 @@ printHelp(const char* name)
              d.initial_distance);
   print_info("    -convergence C       : stop a level when mean displacement < C x edge length (default: %g)\n",
              d.convergence);
+  print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
+             d.data_attraction);
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
   print_info("    -init mesh.{ply,vtk,obj} : closed triangle mesh to start from instead of a sphere\n");
   print_info("    -polygons            : write the simplex faces as polygons instead of triangles\n");
@@ -48,7 +50,7 @@ printHelp(const char* name)
 
 const char* const kValueOptions[] = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
                                      "-damping", "-rigidity", "-min_rigidity", "-distance", "-initial_distance",
-                                     "-convergence", "-threads", "-init"};
+                                     "-convergence", "-threads", "-init", "-attraction"};
 const char* const kSwitches[] = {"-polygons", "-quiet", "-h", "--help"};
 
 bool
@@ -138,7 +140,8 @@ main(int argc, char** argv)
       !parseChecked(argc, argv, "-min_rigidity", p.min_rigidity) ||
       !parseChecked(argc, argv, "-distance", p.distance) ||
       !parseChecked(argc, argv, "-initial_distance", p.initial_distance) ||
-      !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads))
+      !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
+      !parseChecked(argc, argv, "-attraction", p.data_attraction))
     return 1;
   if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
     p.min_rigidity = p.rigidity;

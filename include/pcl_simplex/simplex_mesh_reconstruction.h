@@ -74,7 +74,7 @@ public:
   /** \brief Rigidity of the last level (default 1). */
   inline void setMinRigidity(int r) { params_.min_rigidity = r; }
   inline int getMinRigidity() const { return params_.min_rigidity; }
-  /** \brief Final attraction distance D as a fraction of the bounding-box diagonal (default 0.02). */
+  /** \brief Final attraction distance D as a fraction of the bounding-box diagonal (default 0.05). */
   inline void setDistance(double d) { params_.distance = d; }
   inline double getDistance() const { return params_.distance; }
   /** \brief First-stage attraction distance as a fraction of the diagonal (default 0.5). */
@@ -83,6 +83,9 @@ public:
   /** \brief Convergence threshold on mean displacement / mean edge length (default 2e-3). */
   inline void setConvergence(double c) { params_.convergence = c; }
   inline double getConvergence() const { return params_.convergence; }
+  /** \brief Weight of the data-to-mesh attraction, 0 = the paper's vertex-to-data force only (default 1). */
+  inline void setDataAttraction(double w) { params_.data_attraction = w; }
+  inline double getDataAttraction() const { return params_.data_attraction; }
   /** \brief OpenMP threads, 0 = default (default 0). */
   inline void setNumberOfThreads(int n) { params_.threads = n; }
   inline int getNumberOfThreads() const { return params_.threads; }

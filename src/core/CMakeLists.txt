@@ -6,6 +6,7 @@ add_library(pcl_simplex_core
   triangulation.cpp
   geometry.cpp
   closest_point.cpp
+  point_grid.cpp
   neighborhoods.cpp
   deformation.cpp
   subdivision.cpp

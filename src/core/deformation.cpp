@@ -1,5 +1,6 @@
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/point_grid.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,12 @@ DeformationParams::validate() const
   requireRange(distance, 0.0, 1e300, false, "distance D");
   requireRange(cutoff, 1.0, 100.0, false, "cutoff");
   requireRange(max_step, 0.0, 1.0, true, "max_step");
+  requireRange(data_attraction, 0.0, 10.0, false, "data attraction");
+  requireRange(attraction_tangential, 0.0, 1.0, false, "attraction tangential fraction");
+  if (attraction_smoothing < 0 || attraction_smoothing > 16)
+    throw InvalidInputError("attraction smoothing = " + std::to_string(attraction_smoothing) + ", expected 0 to 16");
+  if (reassign_every < 1)
+    throw InvalidInputError("reassign every = " + std::to_string(reassign_every) + ", expected >= 1");
   if (rigidity < 1 || rigidity > 64)
     throw InvalidInputError("rigidity = " + std::to_string(rigidity) + ", expected an integer in [1, 64]");
 }
@@ -102,6 +109,12 @@ Deformer::meshChanged()
   external_.assign(n, Vec3{0, 0, 0});
   next_.assign(n, Vec3{0, 0, 0});
   data_distance_.assign(n, -1.0);
+  reverse_.assign(n, Vec3{0, 0, 0});
+  reverse_tmp_.assign(n, Vec3{0, 0, 0});
+  reverse_count_.assign(n, 0);
+  target_.assign(n, Vec3{0, 0, 0});
+  found_.assign(n, 0);
+  assigned_step_ = -1;
   contour_slot_.assign(n, kNoContour);
   for (VertexId v : mesh_.vertices())
     for (int i = 0; i < 3; ++i)
@@ -137,6 +150,56 @@ Deformer::computeTargetCurvature()
   }
 }
 
+void
+Deformer::computeReverseAttraction()
+{
+  const std::size_t n = mesh_.vertexCapacity();
+  const auto& pos = mesh_.positions();
+  const auto& pts = *data_points_;
+  const double radius = params_.cutoff * params_.distance;
+  if (assigned_step_ < 0 || steps_ - assigned_step_ >= params_.reassign_every) {
+    std::vector<std::uint8_t> dead(n, 0);
+    for (std::size_t v = 0; v < n; ++v)
+      dead[v] = mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))) ? 0 : 1;
+    PointGrid grid;
+    // Cells of at least a third of the search radius bound a query to a few shells.
+    grid.build(pos, std::max({reference_edge_, radius / 3.0, 1e-12}), &dead);
+    assignment_.resize(pts.size());
+    const long m = static_cast<long>(pts.size());
+#pragma omp parallel for schedule(dynamic, 512)
+    for (long i = 0; i < m; ++i)
+      assignment_[i] = grid.nearest(pts[i], radius);
+    assigned_step_ = steps_;
+  }
+  std::fill(reverse_.begin(), reverse_.end(), Vec3{0, 0, 0});
+  std::fill(reverse_count_.begin(), reverse_count_.end(), 0u);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::uint32_t v = assignment_[i];
+    if (v == kInvalidIndex)
+      continue;
+    reverse_[v] += pts[i] - pos[v];
+    ++reverse_count_[v];
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (reverse_count_[v] > 0)
+      reverse_[v] = reverse_[v] / static_cast<double>(reverse_count_[v]);
+  // Spread each pull over the 1-ring: a single vertex dragged alone toward far data folds the mesh.
+  const auto& twin = mesh_.rawTwin();
+  for (int pass = 0; pass < params_.attraction_smoothing; ++pass) {
+    reverse_tmp_ = reverse_;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+        continue;
+      Vec3 sum = reverse_tmp_[v];
+      for (int i = 0; i < 3; ++i)
+        sum += reverse_tmp_[twin[3 * v + i] / 3];
+      reverse_[v] = sum / 4.0;
+      if (reverse_count_[v] == 0 && squaredNorm(reverse_[v]) > 0)
+        reverse_count_[v] = 1;
+    }
+  }
+}
+
 StepReport
 Deformer::step()
 {
@@ -150,6 +213,12 @@ Deformer::step()
   const bool use_data = data_ != nullptr && params_.beta > 0.0 && params_.distance > 0.0;
   const double D = params_.distance;
   const double search_radius = params_.cutoff * D;
+  if (use_data)
+    data_->closestBatch(pos.data(), static_cast<std::size_t>(n), search_radius, target_.data(), found_.data());
+  const bool use_reverse = use_data && data_points_ != nullptr && params_.data_attraction > 0.0;
+  if (use_reverse)
+    computeReverseAttraction();
+  ++steps_;
   double sum_disp = 0, max_disp = 0, sum_edge = 0, sum_dist = 0, max_dist = 0;
   long found = 0, clamped = 0, live = 0, non_finite = 0;
 
@@ -182,7 +251,10 @@ Deformer::step()
       // A vertex is on the big cap of its circumsphere only when |phi| > pi/2 with the foot inside
       // the circumcircle; with d >= r, phi passes pi/2 for tiny heights, and the reference angle
       // must then stay on the small-cap branch (else L jumps to its far root).
-      const bool big_cap = std::abs(phi) > kPi / 2 && d < r;
+      // Also, a vertex higher than r above its neighbours is a spike, not a protrusion grown past
+      // a hemisphere (that has h <= 2R with R ~ r): its circumsphere curvature (~2/h) would let the
+      // big-cap branch keep it; the small-cap branch pulls it back onto the surface.
+      const bool big_cap = std::abs(phi) > kPi / 2 && d < r && std::abs(h) < r;
       double phi_star = phi;
       bool constrained = true;
       switch (params_.constraint) {
@@ -216,16 +288,18 @@ Deformer::step()
     // External force: closest data point, projected on the normal (eq. 7).
     Vec3 f_ext{0, 0, 0};
     double dist = -1.0;
-    if (use_data && !degenerate) {
-      Vec3 m;
-      if (data_->closest(p, search_radius, m)) {
-        const Vec3 pm = m - p;
-        dist = norm(pm);
-        f_ext = (stiffness(dist / D) * dot(pm, nrm)) * nrm;
-        ++found;
-        sum_dist += dist;
-        max_dist = std::max(max_dist, dist);
-      }
+    if (use_data && !degenerate && found_[v]) {
+      const Vec3 pm = target_[v] - p;
+      dist = norm(pm);
+      f_ext = (stiffness(dist / D) * dot(pm, nrm)) * nrm;
+      ++found;
+      sum_dist += dist;
+      max_dist = std::max(max_dist, dist);
+    }
+    if (use_reverse && reverse_count_[v] > 0) {
+      const Vec3& rv = reverse_[v];
+      const Vec3 rvn = dot(rv, nrm) * nrm;
+      f_ext += (params_.data_attraction * stiffness(norm(rv) / D)) * (rvn + params_.attraction_tangential * (rv - rvn));
     }
     data_distance_[v] = dist;
     internal_[v] = f_int;

@@ -23,6 +23,39 @@ requireFraction(double value, double lo, double hi, const char* name)
                             std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
+/** Sets the thread count and disables nested parallelism for the fit, restoring both on exit.
+  * FLANN opens an OpenMP region inside every single query; nested inside our parallel loops those
+  * would each create a team (measured: more than half the run time in libgomp and futex calls). */
+class OpenMpScope
+{
+public:
+  explicit OpenMpScope(int threads)
+  {
+#ifdef _OPENMP
+    saved_threads_ = omp_get_max_threads();
+    saved_levels_ = omp_get_max_active_levels();
+    if (threads > 0)
+      omp_set_num_threads(threads);
+    omp_set_max_active_levels(1);
+#else
+    (void)threads;
+#endif
+  }
+  ~OpenMpScope()
+  {
+#ifdef _OPENMP
+    omp_set_num_threads(saved_threads_);
+    omp_set_max_active_levels(saved_levels_);
+#endif
+  }
+  OpenMpScope(const OpenMpScope&) = delete;
+  OpenMpScope& operator=(const OpenMpScope&) = delete;
+
+private:
+  int saved_threads_ = 1;
+  int saved_levels_ = 1;
+};
+
 } // namespace
 
 void
@@ -48,6 +81,7 @@ ReconstructionParams::validate() const
   if (threads < 0 || threads > 1024)
     throw InvalidInputError("threads = " + std::to_string(threads) + ", expected 0 (default) to 1024");
   DeformationParams d;
+  d.data_attraction = data_attraction;
   d.alpha = alpha;
   d.beta = beta;
   d.damping = damping;
@@ -94,11 +128,7 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   const double diag = bounds.diagonal();
   if (!(diag > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");
-#ifdef _OPENMP
-  const int saved_threads = omp_get_max_threads();
-  if (params.threads > 0)
-    omp_set_num_threads(params.threads);
-#endif
+  const OpenMpScope omp_scope(params.threads);
 
   ReconstructionResult result;
   if (initial) {
@@ -117,21 +147,42 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
 
   DeformationState state;
   int total = 0;
-  for (int level = 0; level < levels && !result.cancelled; ++level) {
-    if (level > 0)
+  // Stage 1 (level 0 only): rigid, non-adaptive approach from afar. Stage 2 (every level): the
+  // rigidity falls toward its minimum and D toward its final value as the mesh is refined.
+  struct Run
+  {
+    int level, stage, rigidity;
+    double distance;
+  };
+  std::vector<Run> runs;
+  runs.push_back({0, 1, params.rigidity, diag * params.initial_distance});
+  for (int level = 0; level < levels; ++level) {
+    const double t = static_cast<double>(level + 1) / levels;
+    const int rigidity = static_cast<int>(std::lround(params.rigidity + t * (params.min_rigidity - params.rigidity)));
+    const double distance = diag * params.initial_distance * std::pow(params.distance / params.initial_distance, t);
+    runs.push_back({level, 2, rigidity, distance});
+  }
+  int current_level = 0;
+  for (const Run& run : runs) {
+    if (result.cancelled)
+      break;
+    if (run.level != current_level) {
       result.mesh = subdivide(result.mesh);
+      current_level = run.level;
+    }
     state.reset(result.mesh);
-    const double t = levels > 1 ? static_cast<double>(level) / (levels - 1) : 1.0;
     DeformationParams dp;
     dp.alpha = params.alpha;
     dp.beta = params.beta;
     dp.damping = params.damping;
     dp.constraint = params.constraint;
-    dp.rigidity = static_cast<int>(std::lround(params.rigidity + t * (params.min_rigidity - params.rigidity)));
-    dp.distance = diag * params.initial_distance * std::pow(params.distance / params.initial_distance, t);
+    dp.data_attraction = params.data_attraction;
+    dp.rigidity = run.rigidity;
+    dp.distance = run.distance;
     Deformer deformer(result.mesh, state);
     deformer.setParams(dp);
     deformer.setData(&query);
+    deformer.setDataPoints(&points);
     int calm = 0;
     for (int it = 0; it < params.iterations; ++it) {
       const StepReport r = deformer.step();
@@ -143,9 +194,9 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       if (progress) {
         ProgressInfo info;
         info.iteration = total;
-        info.level = level;
+        info.level = run.level;
         info.levels = levels;
-        info.stage = level == 0 ? 1 : 2;
+        info.stage = run.stage;
         info.vertices = result.mesh.numVertices();
         info.residual = r.mean_data_distance;
         info.displacement = rel;
@@ -159,9 +210,6 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     }
   }
   result.iterations = total;
-#ifdef _OPENMP
-  omp_set_num_threads(saved_threads);
-#endif
   return result;
 }
 

@@ -9,6 +9,7 @@
 
 #include <pcl_simplex/core/types.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace pcl_simplex {
@@ -24,6 +25,11 @@ public:
     * \param[out] point the closest data point, when found
     * \return false when no data point lies within max_distance */
   virtual bool closest(const Vec3& query, double max_distance, Vec3& point) const = 0;
+  /** \brief Closest points of n queries at once (the solver's hot path; called from one thread,
+    *  implementations may parallelise inside). Default: closest() in an OpenMP loop.
+    * \param[out] points n results \param[out] found n flags (1 = found within max_distance) */
+  virtual void closestBatch(const Vec3* queries, std::size_t n, double max_distance, Vec3* points,
+                            std::uint8_t* found) const;
   /** \brief Number of data points. */
   virtual std::size_t size() const = 0;
 };

@@ -59,6 +59,18 @@ struct DeformationParams
   double cutoff = 2.5;
   /** \brief Largest displacement per step as a fraction of the vertex's mean edge length, in (0, 1]. */
   double max_step = 0.5;
+  /** \brief Weight of the reverse (data-to-mesh) attraction, relative to beta, in [0, 10]: every data
+    *  point within cutoff * D pulls its nearest vertex (the vertex moves toward the mean of the data
+    *  points it is nearest to). 0 gives the paper's vertex-to-data force alone. The reverse term makes
+    *  the fit cover thin parts and concavities that no vertex is otherwise responsible for. */
+  double data_attraction = 0.0;
+  /** \brief Fraction of the reverse pull's tangential part that is applied, in [0, 1] (1 = full
+    *  vector, 0 = along the normal only, like the vertex-to-data force). */
+  double attraction_tangential = 0.3;
+  /** \brief 1-ring smoothing passes of the reverse pull, in [0, 16]. */
+  int attraction_smoothing = 1;
+  /** \brief Steps between re-assignments of data points to their nearest vertex, >= 1. */
+  int reassign_every = 5;
   /** \brief Throws InvalidInputError naming the first parameter out of range. */
   void validate() const;
 };
@@ -104,6 +116,8 @@ public:
   const DeformationParams& params() const { return params_; }
   /** \brief Data to attract to (nullptr: no external force). Not owned. */
   void setData(const ClosestPointQuery* data) { data_ = data; }
+  /** \brief Data points for the reverse attraction (DeformationParams::data_attraction). Not owned. */
+  void setDataPoints(const std::vector<Vec3>* points) { data_points_ = points; assigned_step_ = -1; }
   /** \brief Call after a topology change of the mesh (refreshes neighbourhoods and buffers). */
   void meshChanged();
 
@@ -121,10 +135,20 @@ public:
 
 private:
   void computeTargetCurvature();
+  void computeReverseAttraction();
   SimplexMesh& mesh_;
   DeformationState& state_;
   DeformationParams params_;
   const ClosestPointQuery* data_ = nullptr;
+  const std::vector<Vec3>* data_points_ = nullptr;
+  std::vector<std::uint32_t> assignment_; ///< nearest vertex of each data point (kInvalidIndex: none)
+  std::vector<Vec3> reverse_;              ///< mean offset of each vertex's data points
+  std::vector<std::uint32_t> reverse_count_;
+  std::vector<Vec3> reverse_tmp_;
+  std::vector<Vec3> target_;               ///< closest data point of each vertex
+  std::vector<std::uint8_t> found_;
+  long steps_ = 0;
+  long assigned_step_ = -1;
   Neighborhoods neighborhoods_;
   SimplexGeometry geometry_;
   std::vector<double> target_h_;

@@ -39,11 +39,13 @@ struct ReconstructionParams
   /** \brief Rigidity of the last level, >= 1. */
   int min_rigidity = 1;
   /** \brief Final attraction distance D, as a fraction of the bounding-box diagonal, (0, 1]. */
-  double distance = 0.02;
+  double distance = 0.05;
   /** \brief Attraction distance of level 0, as a fraction of the diagonal, >= distance. */
   double initial_distance = 0.5;
   /** \brief A level has converged when mean displacement < convergence x mean edge length. */
   double convergence = 2e-3;
+  /** \brief Weight of the reverse (data-to-mesh) attraction, [0, 10]; 0 = the paper's force alone. */
+  double data_attraction = 1.0;
   /** \brief Shape constraint of the internal force. */
   ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
   /** \brief OpenMP threads, 0 = default. */

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/flann_closest_point.h>
 #include <pcl_simplex/mesh_conversion.h>
 #include <pcl_simplex/search_closest_point.h>
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
@@ -65,15 +66,19 @@ SimplexMeshReconstruction<PointInT>::fit()
     return false;
   }
   try {
-    KdTreePtr search = tree_;
-    if (!search)
-      search.reset(new pcl::search::KdTree<PointInT>(false)); // KdTreeFLANN, also for organized clouds
-    search->setInputCloud(input_, finite);
-    pcl_simplex::SearchClosestPoint<PointInT> query(search, input_, points.size());
+    // The user's search method if set (queried point by point); otherwise FLANN's kd-tree (the
+    // index pcl::KdTreeFLANN wraps), queried in batches, also for organized clouds.
+    std::unique_ptr<pcl_simplex::ClosestPointQuery> query;
+    if (tree_) {
+      tree_->setInputCloud(input_, finite);
+      query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
+    }
+    else
+      query = std::make_unique<pcl_simplex::FlannClosestPoint>(points);
     pcl_simplex::ProgressCallback cb;
     if (progress_)
       cb = [this](const pcl_simplex::ProgressInfo& info) { return progress_(info.iteration, info.stage, info.residual); };
-    result_ = pcl_simplex::reconstructSurface(points, query, params_, initial_.get(), cb);
+    result_ = pcl_simplex::reconstructSurface(points, *query, params_, initial_.get(), cb);
   } catch (const std::exception& e) {
     PCL_ERROR("[pcl::%s::reconstruct] %s\n", getClassName().c_str(), e.what());
     result_ = {};
