@@ -56,7 +56,7 @@ public:
   /** \brief Upper bound on the output vertex count (default 20000). */
   inline void setMaxVertices(int n) { params_.max_vertices = n; }
   inline int getMaxVertices() const { return params_.max_vertices; }
-  /** \brief Iteration cap of each refinement level (default 300). */
+  /** \brief Iteration cap of each stage run (default 200). */
   inline void setIterations(int n) { params_.iterations = n; }
   inline int getIterations() const { return params_.iterations; }
   /** \brief Internal-force gain alpha in (0, 1] (default 0.3). */

@@ -22,6 +22,7 @@ requireRange(double value, double lo, double hi, bool lo_open, const char* name)
 constexpr std::uint8_t kNoContour = 255;
 constexpr double kMaxFootRatio = 0.95; // d / r used in the reference height
 constexpr double kMaxStepOverReferenceEdge = 2.0;
+constexpr double kAssignShells = 6.0; // grid search reach, in cells (edge lengths)
 
 } // namespace
 
@@ -157,19 +158,50 @@ Deformer::computeReverseAttraction()
   const auto& pos = mesh_.positions();
   const auto& pts = *data_points_;
   const double radius = params_.cutoff * params_.distance;
-  if (assigned_step_ < 0 || steps_ - assigned_step_ >= params_.reassign_every) {
+  const auto& twin = mesh_.rawTwin();
+  const long m = static_cast<long>(pts.size());
+  if (assigned_step_ < 0 || steps_ - assigned_step_ >= params_.reassign_every || assignment_.size() != pts.size()) {
+    // Exact assignment through a hash grid of edge-sized cells; the search is capped at a few
+    // shells, so data far from every vertex (early in the fit) stays unassigned (the
+    // vertex-to-data force brings the mesh closer first).
     std::vector<std::uint8_t> dead(n, 0);
     for (std::size_t v = 0; v < n; ++v)
       dead[v] = mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))) ? 0 : 1;
     PointGrid grid;
-    // Cells of at least a third of the search radius bound a query to a few shells.
-    grid.build(pos, std::max({reference_edge_, radius / 3.0, 1e-12}), &dead);
+    const double cell = std::max(reference_edge_, 1e-12);
+    grid.build(pos, cell, &dead);
+    const double reach = std::min(radius, kAssignShells * cell);
     assignment_.resize(pts.size());
-    const long m = static_cast<long>(pts.size());
 #pragma omp parallel for schedule(dynamic, 512)
     for (long i = 0; i < m; ++i)
-      assignment_[i] = grid.nearest(pts[i], radius);
+      assignment_[i] = grid.nearest(pts[i], reach);
     assigned_step_ = steps_;
+  }
+  else {
+    // Between full assignments: greedy descent on the mesh graph from the last nearest vertex
+    // (the vertices move little per step, so this is O(1) per point).
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < m; ++i) {
+      std::uint32_t v = assignment_[i];
+      if (v == kInvalidIndex)
+        continue;
+      double best = squaredNorm(pos[v] - pts[i]);
+      for (int guard = 0; guard < 64; ++guard) {
+        std::uint32_t next = v;
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t w = twin[3 * v + k] / 3;
+          const double d2 = squaredNorm(pos[w] - pts[i]);
+          if (d2 < best) {
+            best = d2;
+            next = w;
+          }
+        }
+        if (next == v)
+          break;
+        v = next;
+      }
+      assignment_[i] = best <= radius * radius ? v : kInvalidIndex;
+    }
   }
   std::fill(reverse_.begin(), reverse_.end(), Vec3{0, 0, 0});
   std::fill(reverse_count_.begin(), reverse_count_.end(), 0u);
@@ -184,7 +216,6 @@ Deformer::computeReverseAttraction()
     if (reverse_count_[v] > 0)
       reverse_[v] = reverse_[v] / static_cast<double>(reverse_count_[v]);
   // Spread each pull over the 1-ring: a single vertex dragged alone toward far data folds the mesh.
-  const auto& twin = mesh_.rawTwin();
   for (int pass = 0; pass < params_.attraction_smoothing; ++pass) {
     reverse_tmp_ = reverse_;
     for (std::size_t v = 0; v < n; ++v) {

@@ -69,8 +69,9 @@ struct DeformationParams
   double attraction_tangential = 0.3;
   /** \brief 1-ring smoothing passes of the reverse pull, in [0, 16]. */
   int attraction_smoothing = 1;
-  /** \brief Steps between re-assignments of data points to their nearest vertex, >= 1. */
-  int reassign_every = 5;
+  /** \brief Steps between exact re-assignments of data points to their nearest vertex, >= 1 (in
+    *  between, each assignment follows its vertex by greedy descent on the mesh). */
+  int reassign_every = 50;
   /** \brief Throws InvalidInputError naming the first parameter out of range. */
   void validate() const;
 };

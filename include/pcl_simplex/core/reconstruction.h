@@ -27,7 +27,7 @@ struct ReconstructionParams
   /** \brief Upper bound on the final vertex count: the mesh is refined while 4 V <= max_vertices. */
   int max_vertices = 20000;
   /** \brief Iteration cap of each level, >= 1. */
-  int iterations = 300;
+  int iterations = 200;
   /** \brief Internal-force gain, (0, 1]. */
   double alpha = 0.3;
   /** \brief External-force gain, [0, 1]. */

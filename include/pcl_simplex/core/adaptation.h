@@ -1,0 +1,241 @@
+/**
+ * \file adaptation.h
+ * \brief Mesh adaptivity (Delingette 1994, §4): curvature-adapted reference metrics, the face
+ *        refinement criterion, face splitting with on-surface placement, refinement passes and
+ *        an optional coarsening pass.
+ *
+ * Typical loop (the caller owns the deformation):
+ * \code
+ *   for (int pass = 0; pass < max_passes; ++pass) {
+ *     for (int it = 0; it < iterations; ++it) {
+ *       if (it % 10 == 0) { computeGeometry(mesh, g); adaptReferenceMetrics(mesh, g, state.reference_eps, gamma); }
+ *       deformer.step();
+ *     }
+ *     computeGeometry(mesh, g);
+ *     const auto c = refinementCriterion(mesh, g, deformer.dataDistance(), D);
+ *     if (refine(mesh, c, threshold, max_vertices).faces_split == 0) break;
+ *     state.reset(mesh); deformer.meshChanged();   // see "New vertex slots" below
+ *   }
+ * \endcode
+ *
+ * ## New vertex slots
+ * Topology changes create vertices through SimplexMesh::addVertex(), which **recycles dead slots**:
+ * the vertex capacity may stay the same although vertices were added, so a size check alone does
+ * not detect the change (Deformer::meshChanged() only resets the state when the size changed).
+ * Every function below that creates vertices returns their ids; their solver state should be
+ * reference metrics (1/3, 1/3, 1/3) ((1/2, 1/2, 0) pattern for contour vertices, as
+ * DeformationState::reset() does), previous position = position (zero velocity), weights 1.
+ * Exchanges done by splitFace()/refine()/equalizeFaceDegrees() also move the two endpoints of each
+ * exchanged edge (see equalizeFaceDegrees()); those old vertices keep their slots.
+ */
+#pragma once
+
+#include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/simplex_mesh.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace pcl_simplex {
+
+// ---------------------------------------------------------------------------------------------
+// Reference metrics (§4.1)
+// ---------------------------------------------------------------------------------------------
+
+/** \brief Lower bound of every reference metric parameter (Delingette 1994, §4.1). */
+constexpr double kMinReferenceEps = 0.05;
+/** \brief Upper bound of every reference metric parameter (Delingette 1994, §4.1). */
+constexpr double kMaxReferenceEps = 0.833;
+
+/** \brief Euclidean projection of eps onto {sum = 1, kMinReferenceEps <= eps_k <= kMaxReferenceEps}:
+  * eps_k + tau clamped to the bounds, with the shift tau found by bisection so that the sum is 1
+  * (to 1e-15). Non-finite entries are treated as 1/3. This is "clamp and renormalise" done so that
+  * both the bounds and the sum hold exactly. */
+std::array<double, 3> projectReferenceMetrics(const std::array<double, 3>& eps);
+
+/** \brief Move the reference metrics toward Delingette's curvature-adapted target (§4.1, eqs 8-9).
+  *
+  * For every live vertex i that is not a contour vertex and whose geometry is not degenerate,
+  * with |H_k| the absolute mean curvature of neighbour k (CCW slot order) and
+  * |Hbar_i| = (|H_1| + |H_2| + |H_3|) / 3:
+  * \code
+  *   delta_k = (|H_k| - |Hbar_i|) / max(|H_i|, |Hbar_i|, 1e-9 / l)     (l = mean edge length of the mesh)
+  *   eps*_k  = 1/3 + gamma delta_k                                (sum_k eps*_k = 1)
+  *   eps~_k <- project(eps~_k + (eps*_k - eps~_k) / 2)            (projectReferenceMetrics)
+  * \endcode
+  * **Flat-region guard.** The paper divides by |H_i|, which explodes (or gives 0/0) where the
+  * vertex itself is flat. Dividing by max(|H_i|, |Hbar_i|) equals the paper wherever |H_i| >= |Hbar_i|
+  * (and approximately wherever H varies smoothly), keeps delta_k in [-1, 2] everywhere (|H_k| <= 3|Hbar_i|),
+  * and is scale invariant. The floor 1e-9 / l makes a flat neighbourhood (all H = 0) give
+  * delta = 0 exactly, so plane patches keep eps*_k = 1/3 and never produce NaN.
+  *
+  * eps~_k multiplies neighbour k in the tangential force (DeformationState::reference_eps), so a
+  * larger eps~_k pulls the vertex toward the more curved neighbour k: vertices concentrate where
+  * |H| is large. Contour vertices (touching a boundary face) keep their reference metrics (the
+  * (1/2, 1/2, 0) pattern of DeformationState::reset()); so do vertices flagged
+  * kDegenerateNeighbors and dead slots.
+  *
+  * \param[in] mesh the mesh
+  * \param[in] geometry computeGeometry(mesh, geometry) of the current positions
+  * \param[in,out] reference_eps one triple per vertex slot (DeformationState::reference_eps)
+  * \param[in] gamma adaptation gain, in [0, 1] (paper: 0.03 - 0.25). gamma == 0 disables the
+  *            adaptation: the metrics are left exactly at their values.
+  * \throw InvalidInputError when gamma is out of range or an array is smaller than the vertex capacity. */
+void adaptReferenceMetrics(const SimplexMesh& mesh, const SimplexGeometry& geometry,
+                           std::vector<std::array<double, 3>>& reference_eps, double gamma);
+
+// ---------------------------------------------------------------------------------------------
+// Refinement criterion (§4.2)
+// ---------------------------------------------------------------------------------------------
+
+/** \brief Weights of the three dimensionless coefficients of the refinement criterion. */
+struct RefinementWeights
+{
+  /** \brief Multiplies |total Gaussian curvature| of the face (steradians). With 10, a face whose
+    *  normals span 0.1 sr (about 1/126 of a sphere) counts like a face one D away from the data. */
+  double curvature = 10.0;
+  /** \brief Multiplies (distance to the closest data point) / D. */
+  double distance = 1.0;
+  /** \brief Multiplies (elongation - 1). */
+  double elongation = 1.0;
+  /** \brief distance / D is capped at this value (beyond the deformer's cutoff data are ignored anyway). */
+  double max_distance_ratio = 10.0;
+  /** \brief The elongation is capped at this value (degenerate, needle-like faces). */
+  double max_elongation = 10.0;
+};
+
+/** \brief Elongation of face f: sqrt(lambda_max / lambda_min) of the 2x2 covariance of its vertices
+  * projected on the face plane (the plane of its area vector). 1 for a regular polygon, >= 1 always;
+  * capped at max_elongation (returned for a degenerate face). */
+double faceElongation(const SimplexMesh& mesh, FaceId f, double max_elongation = 10.0);
+
+/** \brief Refinement criterion of one face (area units); 0 for boundary faces.
+  *
+  * \code
+  *   c_f = A_f * [ (1 + w_k |K_f|) (1 + w_d min(delta_f / D, cap)) (1 + w_e (e_f - 1)) - 1 ]
+  * \endcode
+  * A_f = faceArea(), K_f = faceGaussCurvature() (total curvature, dimensionless), delta_f = the
+  * largest distance to data among the face's vertices with a distance >= 0 (0 when none has data,
+  * when vertex_distance is empty or D <= 0), e_f = faceElongation().
+  *
+  * Why this form: the paper multiplies the area by three dimensionless coefficients; a literal
+  * product would give 0 to a flat face however far it is from the data (and to any face that fits
+  * the data), so each coefficient is shifted to (1 + term), which is 1 when there is nothing to
+  * refine, and 1 is subtracted from the product. A flat, well fitted, round face therefore scores
+  * exactly 0, any single cause gives area x term, and causes reinforce each other (a curved face far
+  * from the data scores more than the sum). The score is an area, so a threshold in area units
+  * stops the refinement: splitting halves A_f and, on a smooth surface, also |K_f|. The maximum
+  * over the vertices (not the mean) makes a face that is only partly off the data count fully. */
+double faceRefinementCriterion(const SimplexMesh& mesh, const SimplexGeometry& geometry, FaceId f,
+                               const std::vector<double>& vertex_distance, double D,
+                               const RefinementWeights& weights = {});
+
+/** \brief faceRefinementCriterion() of every face, by face slot (0 for dead and boundary faces).
+  * \param[in] vertex_distance per vertex slot, distance to the closest data point, -1 = none
+  *            (Deformer::dataDistance()); may be empty
+  * \throw InvalidInputError when geometry is smaller than the vertex capacity. */
+std::vector<double> refinementCriterion(const SimplexMesh& mesh, const SimplexGeometry& geometry,
+                                        const std::vector<double>& vertex_distance, double D,
+                                        const RefinementWeights& weights = {});
+
+/** \brief Optional restriction of refine()/coarsen() to a part of the mesh. Default: everything. */
+struct RefinementRegion
+{
+  /** \brief By face slot at call time, non-zero = inside; empty = no mask; slots beyond it are outside. */
+  std::vector<std::uint8_t> face_mask;
+  /** \brief When true, only faces whose centroid lies in [box_min, box_max] are inside. */
+  bool use_box = false;
+  Vec3 box_min{0.0, 0.0, 0.0};
+  Vec3 box_max{0.0, 0.0, 0.0};
+  /** \brief True when the live face f is inside the region (both mask and box, when set). */
+  bool contains(const SimplexMesh& mesh, FaceId f) const;
+};
+
+/** \brief Number of live surface faces in region whose criterion exceeds threshold (faces with no
+  * entry in criterion count as 0). Refinement has converged when this is 0. */
+std::size_t countFacesAbove(const SimplexMesh& mesh, const std::vector<double>& criterion, double threshold,
+                            const RefinementRegion& region = {});
+
+// ---------------------------------------------------------------------------------------------
+// Placement, split, degree equalisation
+// ---------------------------------------------------------------------------------------------
+
+/** \brief Point of the local surface "above" the midpoint of edge(d), used for new vertices.
+  *
+  * Surface edge: with u, w the endpoints, m = (u + w) / 2, r = |w - u| / 2, n = normalised sum of
+  * the endpoints' neighbour-plane normals and H = (H_u + H_w) / 2 (signed mean curvatures):
+  * \code
+  *   x = m + L(r, 0, asin(clamp(r H, -1, 1))) n,     L(r, 0, phi) = r tan(phi / 2)
+  * \endcode
+  * i.e. the midpoint of the circular arc of curvature H through u and w (lFunction() with the foot at
+  * the centre of the circle of diameter uw): exact on a sphere, signed (concave regions are lifted
+  * inward), flat midpoint on a plane. Along directions of non-umbilic surfaces it uses the mean instead
+  * of the normal curvature (an approximation). Falls back to m when both normals are degenerate.
+  *
+  * Contour edge (a boundary face on one side): the midpoint of the arcs of the circles through the
+  * edge and its previous / next contour vertex (circumcircle()), averaged; m for straight contours. */
+Vec3 edgeMidpointOnSurface(const SimplexMesh& mesh, DartId d);
+
+/** \brief Refine face f by one insertEdge() and return the two new vertices (empty when f is dead
+  * or a boundary face).
+  *
+  * Choice of the cut: among the dart pairs (a, b = faceNext^j(a)) with j = floor(k / 2) (k = deg f),
+  * so that the two halves get floor(k/2) + 2 and ceil(k/2) + 2 vertices (a hexagon becomes two
+  * pentagons, a square two squares, a triangle a triangle and a square), take the pair minimising
+  * |m_a - m_b| (1 + 0.1 (n_a + n_b - 12)): the shortest cut, i.e. across the long axis of an
+  * elongated face, preferring cut edges whose far faces (which gain a vertex) have low degree n
+  * (boundary faces count as 6; a far face shared by both edges is penalised). New vertices are
+  * placed with edgeMidpointOnSurface(). When equalize is true, equalizeFaceDegrees() then runs on the
+  * faces touched by the split (this is how small faces, k < 5, are refined without accumulating
+  * triangles and squares: "insert into the face and let exchanges equalise"). */
+std::vector<VertexId> splitFace(SimplexMesh& mesh, FaceId f, bool equalize = true);
+
+/** \brief Greedy edge exchanges on the edges of the given faces (and of the faces they touch) that
+  * decrease sum_f (deg f - 6)^2, i.e. with n1 + n2 - n3 - n4 > 2 (exchangeDegreeGain() < 0), best
+  * first, at most max_exchanges. Terminates because the integer energy strictly decreases.
+  *
+  * Each exchanged edge p - q is re-placed so that it crosses its new faces: with m = (p + q) / 2,
+  * t = ((sum of p's two new outer neighbours) - (sum of q's)) / 8 made tangent to the normalised sum
+  * of the two vertex normals, p <- m + t and q <- m - t. On a regular layout this is exact; on a
+  * smooth surface the new points lie on it to second order, like p and q (|t| ~ |p - q| / 2).
+  * \param[out] touched when not null, receives the faces whose cycle changed (may repeat)
+  * \return the number of exchanges done. */
+std::size_t equalizeFaceDegrees(SimplexMesh& mesh, const std::vector<FaceId>& faces, std::size_t max_exchanges = 8,
+                                std::vector<FaceId>* touched = nullptr);
+
+// ---------------------------------------------------------------------------------------------
+// Refinement and coarsening passes
+// ---------------------------------------------------------------------------------------------
+
+/** \brief What one refine() pass did. */
+struct RefineResult
+{
+  std::vector<VertexId> new_vertices; ///< every vertex created (2 per split); slots may be recycled
+  std::size_t faces_above = 0;        ///< candidate faces (criterion > threshold, in region) at the start
+  std::size_t faces_split = 0;        ///< splitFace() calls done
+  std::size_t exchanges = 0;          ///< equalising exchanges done
+  bool vertex_limit_reached = false;  ///< a candidate was left because of max_vertices
+};
+
+/** \brief One refinement pass: split every face of region whose criterion exceeds threshold, in
+  * decreasing criterion order, with splitFace(). criterion is by face slot at call time (stale after
+  * the first split): faces changed earlier in the same pass (split, across a split, touched by an
+  * exchange, or created) are skipped and left to the next pass, after the caller has deformed and
+  * recomputed the criterion. Never lets numVertices() exceed max_vertices (a split adds 2).
+  * Terminates: at most one split per candidate face; over passes, faces shrink and max_vertices caps
+  * the total. */
+RefineResult refine(SimplexMesh& mesh, const std::vector<double>& criterion, double threshold, std::size_t max_vertices,
+                    const RefinementRegion& region = {});
+
+/** \brief Optional coarsening pass (removeEdge) in flat, well-fitted regions: removes edges whose two
+  * side faces are in region, are surface faces, and satisfy c_1 + c_2 < threshold (hysteresis: the
+  * merged face should not be re-refined by the same threshold), whose far faces are surface faces
+  * (contours keep their resolution), for which canRemoveEdge() holds and the face-degree energy
+  * sum (deg - 6)^2 does not increase. Lowest c_1 + c_2 first; faces changed earlier in the pass are
+  * skipped; numVertices() never drops below min_vertices.
+  * \return the number of edges removed (each removes 2 vertices). */
+std::size_t coarsen(SimplexMesh& mesh, const std::vector<double>& criterion, double threshold, std::size_t min_vertices,
+                    const RefinementRegion& region = {});
+
+} // namespace pcl_simplex
