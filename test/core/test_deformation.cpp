@@ -1,0 +1,418 @@
+#include "support/fixtures.h"
+
+#include <pcl_simplex/core/builders.h>
+#include <pcl_simplex/core/deformation.h>
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/neighborhoods.h>
+#include <pcl_simplex/core/point_grid.h>
+#include <pcl_simplex/core/reconstruction.h>
+#include <pcl_simplex/core/subdivision.h>
+
+#include <random>
+
+using namespace pcl_simplex;
+
+namespace {
+
+/** Points uniformly on the ellipsoid surface-ish (normalised Gaussian directions, scaled). */
+std::vector<Vec3>
+ellipsoidPoints(int count, double a, double b, double c, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < count; ++i) {
+    const Vec3 u = normalized(Vec3{g(rng), g(rng), g(rng)});
+    pts.push_back({a * u.x, b * u.y, c * u.z});
+  }
+  return pts;
+}
+
+/** First-order distance of p to the ellipsoid (x/a)^2 + (y/b)^2 + (z/c)^2 = 1: |F| / |grad F|. */
+double
+ellipsoidDistance(const Vec3& p, double a, double b, double c)
+{
+  const double F = p.x * p.x / (a * a) + p.y * p.y / (b * b) + p.z * p.z / (c * c) - 1.0;
+  const Vec3 grad{2 * p.x / (a * a), 2 * p.y / (b * b), 2 * p.z / (c * c)};
+  return std::abs(F) / norm(grad);
+}
+
+void
+run(Deformer& d, int steps)
+{
+  for (int i = 0; i < steps; ++i)
+    d.step();
+}
+
+} // namespace
+
+TEST(Deformation, ConvergesOntoSphereOfAnotherRadius)
+{
+  const double R = 1.5;
+  const std::vector<Vec3> pts = ellipsoidPoints(4000, R, R, R, 1);
+  BruteForceClosestPoint data(pts);
+  SimplexMesh m = geodesicSphere(4, 2.5);
+  DeformationState state;
+  state.reset(m);
+  Deformer d(m, state);
+  DeformationParams p;
+  p.distance = 2.0;
+  d.setParams(p);
+  d.setData(&data);
+  run(d, 200);
+  EXPECT_VALID(m);
+  double mean = 0.0;
+  for (VertexId v : m.vertices())
+    mean += std::abs(norm(m.position(v)) - R);
+  mean /= m.numVertices();
+  EXPECT_LT(mean, 0.01 * R);
+}
+
+TEST(Deformation, ConvergesOntoEllipsoidWithDataAttraction)
+{
+  const double a = 2.0, b = 1.0, c = 0.8;
+  const std::vector<Vec3> pts = ellipsoidPoints(6000, a, b, c, 2);
+  BruteForceClosestPoint data(pts);
+  SimplexMesh m = geodesicSphere(5, 2.4);
+  DeformationState state;
+  state.reset(m);
+  Deformer d(m, state);
+  DeformationParams p;
+  p.distance = 1.5;
+  p.data_attraction = 1.0;
+  d.setParams(p);
+  d.setData(&data);
+  d.setDataPoints(&pts);
+  run(d, 300);
+  double mean = 0.0;
+  for (VertexId v : m.vertices())
+    mean += ellipsoidDistance(m.position(v), a, b, c);
+  mean /= m.numVertices();
+  EXPECT_LT(mean, 0.01 * c); // below 1 % of the smallest radius
+  EXPECT_GT(signedVolume(m), 0.0);
+}
+
+TEST(Deformation, NormalContinuityFlattensABump)
+{
+  auto bumpHeight = [](ShapeConstraint c, int steps) {
+    SimplexMesh m = planePatch(4.0, 4.0, 14, 14);
+    for (VertexId v : m.vertices()) {
+      Vec3 p = m.position(v);
+      p.z = m.isBoundaryVertex(v) ? 0.0 : 0.5 * std::exp(-(p.x * p.x + p.y * p.y) / 0.5);
+      m.setPosition(v, p);
+    }
+    DeformationState state;
+    state.reset(m);
+    Deformer d(m, state);
+    DeformationParams p;
+    p.constraint = c;
+    d.setParams(p);
+    run(d, steps);
+    EXPECT_VALID(m);
+    double height = 0.0;
+    for (VertexId v : m.vertices())
+      height = std::max(height, std::abs(m.position(v).z));
+    return height;
+  };
+  const double before = bumpHeight(ShapeConstraint::NormalContinuity, 0);
+  const double flattened = bumpHeight(ShapeConstraint::NormalContinuity, 400);
+  const double kept = bumpHeight(ShapeConstraint::NormalDiscontinuity, 400);
+  EXPECT_LT(flattened, 0.25 * before) << "normal continuity (phi* = 0) must flatten the bump";
+  EXPECT_GT(kept, 0.9 * before) << "control: normal discontinuity (phi* = phi) lets the surface bend";
+}
+
+TEST(Deformation, MeanCurvatureContinuityKeepsSphereVolume)
+{
+  auto perturbedSphere = [] {
+    SimplexMesh m = geodesicSphere(6, 1.0);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0.0, 0.005);
+    for (VertexId v : m.vertices())
+      m.setPosition(v, m.position(v) * (1.0 + g(rng)));
+    return m;
+  };
+  for (ShapeConstraint c : {ShapeConstraint::MeanCurvatureContinuity, ShapeConstraint::NormalContinuity}) {
+    SimplexMesh m = perturbedSphere();
+    const double v0 = signedVolume(m);
+    DeformationState state;
+    state.reset(m);
+    Deformer d(m, state);
+    DeformationParams p;
+    p.constraint = c;
+    p.rigidity = 2;
+    d.setParams(p);
+    run(d, 200);
+    const double change = std::abs(signedVolume(m) - v0) / v0;
+    if (c == ShapeConstraint::MeanCurvatureContinuity)
+      EXPECT_LT(change, 0.01) << "mean-curvature continuity must not shrink the sphere";
+    else
+      EXPECT_GT(change, 0.01) << "control: normal continuity shrinks a sphere (membrane)";
+  }
+}
+
+TEST(Deformation, ShapeMemoryRestoresAPerturbedShape)
+{
+  SimplexMesh m = geodesicSphere(5, 1.0);
+  for (VertexId v : m.vertices()) {
+    const Vec3 p = m.position(v);
+    m.setPosition(v, {1.6 * p.x, p.y, 0.8 * p.z}); // an ellipsoid as the reference shape
+  }
+  DeformationState state;
+  state.reset(m);
+  state.captureReferenceShape(m);
+  const std::vector<double> phi0 = state.reference_phi;
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 0.02);
+  SimplexGeometry geo;
+  for (VertexId v : m.vertices()) {
+    computeGeometry(m, geo);
+    m.setPosition(v, m.position(v) + g(rng) * vertexGeometry(m, v).normal);
+  }
+  state.previous = m.positions();
+  auto phiError = [&] {
+    computeGeometry(m, geo);
+    double e = 0.0;
+    for (VertexId v : m.vertices())
+      e += std::abs(geo.phi[v.idx()] - phi0[v.idx()]);
+    return e / m.numVertices();
+  };
+  const double before = phiError();
+  Deformer d(m, state);
+  DeformationParams p;
+  p.constraint = ShapeConstraint::ShapeMemory;
+  d.setParams(p);
+  run(d, 300);
+  EXPECT_LT(phiError(), 0.2 * before);
+}
+
+TEST(Deformation, OutliersBeyondDDoNotMoveTheMesh)
+{
+  const double R = 1.0;
+  std::vector<Vec3> surface = ellipsoidPoints(3000, R, R, R, 3);
+  std::vector<Vec3> with_outliers = surface;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double D = 0.05;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 dir = normalized(Vec3{u(rng), u(rng), u(rng)});
+    with_outliers.push_back((R + 4.0 * D + 0.5 * u(rng) * D + 0.5 * D) * dir); // >= 3.5 D off the surface
+  }
+  auto fit = [&](const std::vector<Vec3>& pts) {
+    BruteForceClosestPoint data(pts);
+    SimplexMesh m = geodesicSphere(4, 1.02 * R);
+    DeformationState state;
+    state.reset(m);
+    Deformer d(m, state);
+    DeformationParams p;
+    p.distance = D;
+    p.data_attraction = 1.0;
+    d.setParams(p);
+    d.setData(&data);
+    d.setDataPoints(&pts);
+    run(d, 100);
+    return m.positions();
+  };
+  const auto a = fit(surface), b = fit(with_outliers);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i], b[i]) << "vertex " << i;
+}
+
+TEST(Deformation, StableAndFiniteForAnyValidParameters)
+{
+  std::vector<Vec3> pts = ellipsoidPoints(800, 1.5, 1.0, 0.7, 6);
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (Vec3& p : pts)
+    p += Vec3{noise(rng), noise(rng), noise(rng)};
+  BruteForceClosestPoint data(pts);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    SimplexMesh m = geodesicSphere(3, 2.0);
+    DeformationState state;
+    state.reset(m);
+    Deformer d(m, state);
+    DeformationParams p;
+    p.alpha = u01(rng);
+    p.beta = u01(rng);
+    p.damping = 0.01 + 0.99 * u01(rng);
+    p.rigidity = 1 + static_cast<int>(5 * u01(rng));
+    p.distance = 0.05 + 2.0 * u01(rng);
+    p.data_attraction = 2.0 * u01(rng);
+    p.max_step = 0.05 + 0.95 * u01(rng);
+    p.constraint = static_cast<ShapeConstraint>(trial % 4);
+    d.setParams(p);
+    d.setData(&data);
+    d.setDataPoints(&pts);
+    ASSERT_NO_THROW(run(d, 100)) << "trial " << trial;
+    for (VertexId v : m.vertices()) {
+      ASSERT_TRUE(isFinite(m.position(v)));
+      ASSERT_LT(norm(m.position(v)), 20.0) << "trial " << trial << " exploded";
+    }
+  }
+}
+
+TEST(Deformation, DeterministicForAGivenInput)
+{
+  const std::vector<Vec3> pts = ellipsoidPoints(1000, 1.5, 1.0, 1.0, 7);
+  BruteForceClosestPoint data(pts);
+  auto fit = [&] {
+    SimplexMesh m = geodesicSphere(3, 2.0);
+    DeformationState state;
+    state.reset(m);
+    Deformer d(m, state);
+    DeformationParams p;
+    p.distance = 1.0;
+    p.data_attraction = 1.0;
+    d.setParams(p);
+    d.setData(&data);
+    d.setDataPoints(&pts);
+    run(d, 80);
+    return m.positions();
+  };
+  EXPECT_EQ(fit(), fit());
+}
+
+TEST(Deformation, NonFinitePositionStopsWithAnError)
+{
+  SimplexMesh m = geodesicSphere(2, 1.0);
+  DeformationState state;
+  state.reset(m);
+  Deformer d(m, state);
+  m.setPosition(VertexId(3), {std::nan(""), 0.0, 0.0});
+  EXPECT_THROW(d.step(), NumericalError);
+}
+
+TEST(Deformation, ParameterValidation)
+{
+  const auto bad = [](auto change) {
+    DeformationParams p;
+    change(p);
+    EXPECT_THROW(p.validate(), InvalidInputError);
+  };
+  bad([](DeformationParams& p) { p.alpha = -0.1; });
+  bad([](DeformationParams& p) { p.alpha = std::nan(""); });
+  bad([](DeformationParams& p) { p.beta = 1.5; });
+  bad([](DeformationParams& p) { p.damping = 0.0; });
+  bad([](DeformationParams& p) { p.rigidity = 0; });
+  bad([](DeformationParams& p) { p.distance = -1.0; });
+  bad([](DeformationParams& p) { p.max_step = 0.0; });
+  bad([](DeformationParams& p) { p.data_attraction = 1e9; });
+  EXPECT_NO_THROW(DeformationParams{}.validate());
+  EXPECT_EQ(stiffness(0.5), 1.0);
+  EXPECT_EQ(stiffness(1.0), 1.0);
+  EXPECT_LT(stiffness(2.0), 1e-3);
+  EXPECT_LT(stiffness(2.5), 1e-7);
+}
+
+TEST(Neighborhoods, RingSizesOnAHexagonalRegion)
+{
+  const SimplexMesh m = geodesicSphere(8, 1.0);
+  const Neighborhoods nb = computeNeighborhoods(m, 3);
+  // Away from the 12 pentagons, rings of a honeycomb have 3, 6, 9 vertices.
+  std::size_t regular = 0;
+  for (VertexId v : m.vertices()) {
+    std::array<int, 4> count{};
+    for (std::uint32_t k = nb.offsets[v.idx()]; k < nb.offsets[v.idx() + 1]; ++k)
+      ++count[nb.distance[k]];
+    EXPECT_EQ(count[1], 3);
+    if (count[2] == 6 && count[3] == 9)
+      ++regular;
+  }
+  EXPECT_GT(regular, m.numVertices() / 2);
+  EXPECT_THROW(computeNeighborhoods(m, -1), InvalidInputError);
+}
+
+TEST(PointGrid, NearestMatchesBruteForce)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> pts(3000);
+  for (Vec3& p : pts)
+    p = {u(rng), u(rng), u(rng)};
+  PointGrid grid;
+  grid.build(pts, 0.07);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 q{1.3 * u(rng), 1.3 * u(rng), 1.3 * u(rng)};
+    const double radius = 0.3 * std::abs(u(rng));
+    std::uint32_t best = kInvalidIndex;
+    double bd = radius * radius;
+    for (std::uint32_t k = 0; k < pts.size(); ++k)
+      if (squaredNorm(pts[k] - q) <= bd) {
+        bd = squaredNorm(pts[k] - q);
+        best = k;
+      }
+    const std::uint32_t got = grid.nearest(q, radius);
+    if (best == kInvalidIndex)
+      EXPECT_EQ(got, kInvalidIndex);
+    else {
+      ASSERT_NE(got, kInvalidIndex);
+      EXPECT_DOUBLE_EQ(squaredNorm(pts[got] - q), bd);
+    }
+  }
+}
+
+TEST(Subdivision, QuadruplesVerticesAndKeepsTopology)
+{
+  for (const SimplexMesh& m : {geodesicSphere(3), torus(2.0, 0.7, 12, 8)}) {
+    const SimplexMesh s = subdivide(m);
+    EXPECT_VALID(s);
+    EXPECT_EQ(s.numVertices(), 4 * m.numVertices());
+    EXPECT_EQ(s.numFaces(), m.numFaces() + m.numEdges());
+    EXPECT_EQ(validate(s).topology.genus, validate(m).topology.genus);
+    EXPECT_GT(signedVolume(s), 0.0);
+  }
+  EXPECT_THROW(subdivide(planePatch(1, 1, 3, 3)), InvalidInputError);
+}
+
+TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
+{
+  const double a = 1.5, b = 1.0, c = 0.75;
+  const std::vector<Vec3> pts = ellipsoidPoints(5000, a, b, c, 12);
+  BruteForceClosestPoint data(pts);
+  ReconstructionParams p;
+  p.initial_vertices = 180;
+  p.max_vertices = 800;
+  p.iterations = 150;
+  int calls = 0;
+  const ReconstructionResult r = reconstructSurface(pts, data, p, nullptr, [&](const ProgressInfo&) {
+    ++calls;
+    return true;
+  });
+  EXPECT_VALID(r.mesh);
+  EXPECT_EQ(r.mesh.numVertices(), 720u); // 180 -> 720
+  EXPECT_EQ(calls, r.iterations);
+  double mean = 0.0;
+  for (VertexId v : r.mesh.vertices())
+    mean += ellipsoidDistance(r.mesh.position(v), a, b, c);
+  EXPECT_LT(mean / r.mesh.numVertices(), 0.01 * c);
+}
+
+TEST(Reconstruction, CancelAndBadInput)
+{
+  const std::vector<Vec3> pts = ellipsoidPoints(500, 1.0, 1.0, 1.0, 13);
+  BruteForceClosestPoint data(pts);
+  ReconstructionParams p;
+  p.initial_vertices = 80;
+  p.max_vertices = 100;
+  const ReconstructionResult r = reconstructSurface(pts, data, p, nullptr, [](const ProgressInfo& i) { return i.iteration < 5; });
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.iterations, 5);
+  EXPECT_VALID(r.mesh);
+
+  EXPECT_THROW(reconstructSurface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, data, p), InvalidInputError);
+  EXPECT_THROW(reconstructSurface(std::vector<Vec3>(10, Vec3{1, 2, 3}), data, p), InvalidInputError);
+  std::vector<Vec3> nan_pts = pts;
+  nan_pts[4].y = std::nan("");
+  EXPECT_THROW(reconstructSurface(nan_pts, data, p), InvalidInputError);
+  ReconstructionParams bad = p;
+  bad.alpha = 7.0;
+  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad = p;
+  bad.distance = 0.0;
+  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad = p;
+  bad.min_rigidity = 9;
+  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+}
