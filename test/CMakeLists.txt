@@ -13,3 +13,23 @@ target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
 target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pcl_simplex_set_warnings(test_core)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 120)
+
+if(PCL_SIMPLEX_WITH_PCL)
+  # The adapter: the only test TU that pays for PCL's headers.
+  add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp)
+  target_link_libraries(test_pcl_adapter PRIVATE pcl_simplex pcl_search GTest::gtest_main)
+  pcl_simplex_set_warnings(test_pcl_adapter)
+  gtest_discover_tests(test_pcl_adapter TEST_PREFIX "pcl." DISCOVERY_TIMEOUT 120)
+
+  # The reconstruct tool, run as a user would (exit codes, no output on failure).
+  if(PCL_SIMPLEX_BUILD_TOOLS)
+    add_executable(test_reconstruct_tool tools/test_reconstruct_tool.cpp)
+    target_link_libraries(test_reconstruct_tool PRIVATE GTest::gtest_main)
+    target_compile_definitions(test_reconstruct_tool PRIVATE
+      PCL_SIMPLEX_TOOL="$<TARGET_FILE:pcl_simplex_reconstruct>"
+      PCL_SIMPLEX_SAMPLE="${PROJECT_SOURCE_DIR}/data/bunny_36k.pcd")
+    add_dependencies(test_reconstruct_tool pcl_simplex_reconstruct)
+    pcl_simplex_set_warnings(test_reconstruct_tool)
+    gtest_discover_tests(test_reconstruct_tool TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
+  endif()
+endif()

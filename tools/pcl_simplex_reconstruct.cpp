@@ -31,7 +31,7 @@ printHelp(const char* name)
   print_info("    -iterations N        : iteration cap per refinement level (default: %d)\n", d.iterations);
   print_info("    -alpha A             : internal-force gain in (0,1] (default: %g)\n", d.alpha);
   print_info("    -beta B              : external-force gain in [0,1] (default: %g)\n", d.beta);
-  print_info("    -damping G           : damping in (0,1] (default: %g)\n", d.damping);
+  print_info("    -damping G           : damping in [0.1,1] (default: %g)\n", d.damping);
   print_info("    -rigidity R          : rigidity (rings) of the first stage (default: %d)\n", d.rigidity);
   print_info("    -min_rigidity R      : rigidity of the last level (default: %d)\n", d.min_rigidity);
   print_info("    -distance D          : final attraction distance, fraction of the bbox diagonal (default: %g)\n",

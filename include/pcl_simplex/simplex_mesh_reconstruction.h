@@ -65,7 +65,7 @@ public:
   /** \brief External-force gain beta in [0, 1] (default 0.6). */
   inline void setBeta(double b) { params_.beta = b; }
   inline double getBeta() const { return params_.beta; }
-  /** \brief Damping gamma in (0, 1] (default 0.65). */
+  /** \brief Damping gamma in [0.1, 1] (default 0.65). */
   inline void setDamping(double g) { params_.damping = g; }
   inline double getDamping() const { return params_.damping; }
   /** \brief Rigidity (rings of mean-curvature averaging) of the first stage (default 4). */

@@ -31,7 +31,9 @@ DeformationParams::validate() const
 {
   requireRange(alpha, 0.0, 1.0, false, "alpha");
   requireRange(beta, 0.0, 1.0, false, "beta");
-  requireRange(damping, 0.0, 1.0, true, "damping");
+  // Below 0.1 the scheme keeps over 90 % of the velocity: oscillations no longer decay within
+  // practical iteration counts and the mesh drifts (measured in the stability test).
+  requireRange(damping, 0.1, 1.0, false, "damping");
   requireRange(distance, 0.0, 1e300, false, "distance D");
   requireRange(cutoff, 1.0, 100.0, false, "cutoff");
   requireRange(max_step, 0.0, 1.0, true, "max_step");

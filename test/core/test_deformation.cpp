@@ -236,7 +236,7 @@ TEST(Deformation, StableAndFiniteForAnyValidParameters)
     DeformationParams p;
     p.alpha = u01(rng);
     p.beta = u01(rng);
-    p.damping = 0.01 + 0.99 * u01(rng);
+    p.damping = 0.1 + 0.9 * u01(rng);
     p.rigidity = 1 + static_cast<int>(5 * u01(rng));
     p.distance = 0.05 + 2.0 * u01(rng);
     p.data_attraction = 2.0 * u01(rng);
@@ -248,7 +248,7 @@ TEST(Deformation, StableAndFiniteForAnyValidParameters)
     ASSERT_NO_THROW(run(d, 100)) << "trial " << trial;
     for (VertexId v : m.vertices()) {
       ASSERT_TRUE(isFinite(m.position(v)));
-      ASSERT_LT(norm(m.position(v)), 20.0) << "trial " << trial << " exploded";
+      ASSERT_LT(norm(m.position(v)), 20.0) << "trial " << trial << " exploded: alpha " << p.alpha << " beta " << p.beta << " damping " << p.damping << " rigidity " << p.rigidity << " D " << p.distance << " attraction " << p.data_attraction << " max_step " << p.max_step << " constraint " << trial % 4;
     }
   }
 }
@@ -295,6 +295,7 @@ TEST(Deformation, ParameterValidation)
   bad([](DeformationParams& p) { p.alpha = std::nan(""); });
   bad([](DeformationParams& p) { p.beta = 1.5; });
   bad([](DeformationParams& p) { p.damping = 0.0; });
+  bad([](DeformationParams& p) { p.damping = 0.05; });
   bad([](DeformationParams& p) { p.rigidity = 0; });
   bad([](DeformationParams& p) { p.distance = -1.0; });
   bad([](DeformationParams& p) { p.max_step = 0.0; });

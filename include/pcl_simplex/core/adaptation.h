@@ -183,9 +183,11 @@ Vec3 edgeMidpointOnSurface(const SimplexMesh& mesh, DartId d);
   * Choice of the cut: among the dart pairs (a, b = faceNext^j(a)) with j = floor(k / 2) (k = deg f),
   * so that the two halves get floor(k/2) + 2 and ceil(k/2) + 2 vertices (a hexagon becomes two
   * pentagons, a square two squares, a triangle a triangle and a square), take the pair minimising
-  * |m_a - m_b| (1 + 0.1 (n_a + n_b - 12)): the shortest cut, i.e. across the long axis of an
+  * |m_a - m_b| (1 + 0.1 (n_a + n_b - 12)) / beta: the shortest cut, i.e. across the long axis of an
   * elongated face, preferring cut edges whose far faces (which gain a vertex) have low degree n
-  * (boundary faces count as 6; a far face shared by both edges is penalised). New vertices are
+  * (boundary faces count as 6; a far face shared by both edges is penalised), and halves of equal
+  * area: beta = min(A_1, A_2) / (A_1 + A_2) in [0, 1/2] for the two halves projected on the face
+  * plane, so a cut running along a side made of collinear edges (beta ~ 0) is never chosen. New vertices are
   * placed with edgeMidpointOnSurface(). When equalize is true, equalizeFaceDegrees() then runs on the
   * faces touched by the split (this is how small faces, k < 5, are refined without accumulating
   * triangles and squares: "insert into the face and let exchanges equalise"). */

@@ -47,7 +47,7 @@ struct DeformationParams
   double alpha = 0.3;
   /** \brief External-force gain beta, in [0, 1]; typical 0.1-0.8. */
   double beta = 0.5;
-  /** \brief Damping gamma, in (0, 1]: (1 - gamma) of the last displacement is kept. Paper: 0.65. */
+  /** \brief Damping gamma, in [0.1, 1]: (1 - gamma) of the last displacement is kept. Paper: 0.65. */
   double damping = 0.65;
   /** \brief Reference simplex angle rule. */
   ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;

@@ -32,7 +32,7 @@ struct ReconstructionParams
   double alpha = 0.3;
   /** \brief External-force gain, [0, 1]. */
   double beta = 0.6;
-  /** \brief Damping gamma, (0, 1]. */
+  /** \brief Damping gamma, [0.1, 1]. */
   double damping = 0.65;
   /** \brief Rigidity (rings) of level 0; lowered to min_rigidity at the last level. */
   int rigidity = 4;

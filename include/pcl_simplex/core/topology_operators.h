@@ -86,6 +86,10 @@ DartId insertEdge(SimplexMesh& mesh, DartId a, DartId b, const Vec3& pa, const V
   *    boundary faces (a contour then loses a vertex);
   *  - f and f2 share no vertex besides x and y (otherwise the merged face would visit a vertex
   *    twice, i.e. the mesh would be pinched, and an edge would have the merged face on both sides);
+  *  - f and f2 have no common neighbouring face besides ga and gb (the dual "link condition" of an
+  *    edge collapse: otherwise the merged face would meet that face along two separate edges, a
+  *    pinched neck of the surface). Together with the exchange preconditions this keeps the dual
+  *    of the mesh a simplicial triangulation when it starts as one (e.g. every builder's output);
   *  - no multi-edge and no loop: after reconnecting a0 - a1 and b0 - b1, each of a0, a1, b0, b1
   *    still has three distinct neighbours (in particular a0, a1 were not already adjacent, and the
   *    two new edges are different). */
@@ -166,7 +170,8 @@ bool canExchangeEdge(const SimplexMesh& mesh, DartId d);
   * \post V, E, F unchanged; deg(FL) - 1, deg(FR) - 1, deg(Ep) + 1, deg(Eq) + 1; the dart ids d
   *       and twin(d) still form the edge p - q, which now separates Ep and Eq.
   * \return d (still p -> q), or an invalid DartId (nothing changed) when canExchangeEdge() is false.
-  * Inverse: exchangeEdge(mesh, d, opposite(turn)) restores every twin, face cycle and face id.
+  * Inverse: exchangeEdge(mesh, d, opposite(turn)) restores every twin, face cycle and face id
+  * (the representative dart faceDart() of the four faces may differ).
   * Exchanging twice with the same turn gives back the original face structure (the dual triangle
   * flip is an involution) but with the roles of p and q swapped. */
 DartId exchangeEdge(SimplexMesh& mesh, DartId d, EdgeTurn turn = EdgeTurn::CounterClockwise);

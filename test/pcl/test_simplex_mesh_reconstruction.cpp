@@ -1,0 +1,245 @@
+// The one PCL test TU for the adapter: pcl::SimplexMeshReconstruction on synthetic clouds.
+#include <pcl_simplex/core/triangle_mesh.h>
+#include <pcl_simplex/mesh_conversion.h>
+#include <pcl_simplex/simplex_mesh_reconstruction.h>
+
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace {
+
+template <typename PointT>
+typename pcl::PointCloud<PointT>::Ptr
+sphereCloud(int n, float radius, float cx = 0.f, unsigned seed = 1)
+{
+  typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0.f, 1.f);
+  for (int i = 0; i < n; ++i) {
+    float x = g(rng), y = g(rng), z = g(rng);
+    const float l = std::sqrt(x * x + y * y + z * z);
+    PointT p;
+    p.x = cx + radius * x / l;
+    p.y = radius * y / l;
+    p.z = radius * z / l;
+    cloud->push_back(p);
+  }
+  return cloud;
+}
+
+template <typename PointT>
+void
+fastParameters(pcl::SimplexMeshReconstruction<PointT>& s)
+{
+  s.setInitialVertices(180);
+  s.setMaxVertices(800);
+  s.setIterations(120);
+}
+
+pcl::PointCloud<pcl::PointXYZ>
+verticesOf(const pcl::PolygonMesh& mesh)
+{
+  pcl::PointCloud<pcl::PointXYZ> v;
+  pcl::fromPCLPointCloud2(mesh.cloud, v);
+  return v;
+}
+
+} // namespace
+
+TEST(SimplexMeshReconstruction, ReconstructsAClosedSphere)
+{
+  const float R = 0.3f;
+  auto cloud = sphereCloud<pcl::PointXYZ>(4000, R);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  const auto& sm = s.getSimplexMesh();
+  EXPECT_EQ(sm.numVertices(), 720u);
+  // The base class copies the input into output.cloud; the adapter must overwrite it with the
+  // mesh's own vertices (simplex vertices + one point per face for the triangle fans).
+  const auto v = verticesOf(mesh);
+  EXPECT_EQ(v.size(), sm.numVertices() + sm.numFaces());
+  EXPECT_NE(v.size(), cloud->size());
+  for (const auto& p : v)
+    EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), R, 0.02 * R);
+  const pcl_simplex::TriangleMesh t = pcl_simplex::toTriangleMesh(mesh);
+  EXPECT_TRUE(pcl_simplex::checkTriangleMesh(t).isClosedManifold());
+  EXPECT_GT(pcl_simplex::signedVolume(t), 0.0);
+}
+
+TEST(SimplexMeshReconstruction, PolygonOutputAndCloudOverload)
+{
+  auto cloud = sphereCloud<pcl::PointXYZ>(2000, 1.0f);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setOutputPolygons(true);
+  s.setInputCloud(cloud);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  EXPECT_EQ(mesh.polygons.size(), s.getSimplexMesh().numSurfaceFaces());
+  EXPECT_EQ(verticesOf(mesh).size(), s.getSimplexMesh().numVertices());
+  pcl::PointCloud<pcl::PointXYZ> points;
+  std::vector<pcl::Vertices> polygons;
+  s.reconstruct(points, polygons);
+  EXPECT_EQ(points.size(), s.getSimplexMesh().numVertices());
+  EXPECT_EQ(polygons.size(), s.getSimplexMesh().numSurfaceFaces());
+}
+
+TEST(SimplexMeshReconstruction, BadInputGivesAnEmptyMeshNotACrash)
+{
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh); // no input at all (stock PCL 1.13 reconstructors segfault here)
+  EXPECT_TRUE(mesh.polygons.empty());
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr empty(new pcl::PointCloud<pcl::PointXYZ>);
+  s.setInputCloud(empty);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr nan_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 100; ++i)
+    nan_cloud->push_back(pcl::PointXYZ(nan, nan, nan));
+  nan_cloud->is_dense = false;
+  s.setInputCloud(nan_cloud);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr three(new pcl::PointCloud<pcl::PointXYZ>);
+  three->push_back({0, 0, 0});
+  three->push_back({1, 0, 0});
+  three->push_back({0, 1, 0});
+  s.setInputCloud(three);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+
+  pcl::PointCloud<pcl::PointXYZ>::Ptr same(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < 50; ++i)
+    same->push_back({1, 2, 3});
+  s.setInputCloud(same);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+
+  auto good = sphereCloud<pcl::PointXYZ>(500, 1.0f);
+  s.setInputCloud(good);
+  for (double bad : {-1.0, 0.0 / 0.0, 7.0}) {
+    s.setAlpha(bad);
+    s.reconstruct(mesh);
+    EXPECT_TRUE(mesh.polygons.empty()) << "alpha " << bad;
+  }
+  s.setAlpha(0.3);
+  s.setMaxVertices(-5);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+}
+
+TEST(SimplexMeshReconstruction, SkipsNaNPointsAndRespectsIndices)
+{
+  // Sphere A (radius 1 at the origin) plus sphere B far away; indices select A only; NaNs mixed in.
+  auto cloud = sphereCloud<pcl::PointXYZ>(3000, 1.0f);
+  auto other = sphereCloud<pcl::PointXYZ>(3000, 1.0f, 10.0f, 2);
+  pcl::IndicesPtr indices(new pcl::Indices);
+  for (int i = 0; i < static_cast<int>(cloud->size()); ++i)
+    indices->push_back(i);
+  *cloud += *other;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 50; ++i) {
+    indices->push_back(static_cast<int>(cloud->size()));
+    cloud->push_back(pcl::PointXYZ(nan, 0.f, nan));
+  }
+  cloud->is_dense = false;
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  s.setIndices(indices);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  for (const auto& p : verticesOf(mesh)) {
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+    EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), 1.0, 0.03);
+  }
+}
+
+TEST(SimplexMeshReconstruction, OtherPointTypesAndAUserSearchMethod)
+{
+  auto normals = sphereCloud<pcl::PointNormal>(1500, 1.0f);
+  pcl::SimplexMeshReconstruction<pcl::PointNormal> a;
+  fastParameters(a);
+  a.setInputCloud(normals);
+  pcl::PolygonMesh mesh;
+  a.reconstruct(mesh);
+  EXPECT_FALSE(mesh.polygons.empty());
+
+  auto rgb = sphereCloud<pcl::PointXYZRGB>(1500, 1.0f);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZRGB> b;
+  fastParameters(b);
+  b.setInputCloud(rgb);
+  pcl::search::KdTree<pcl::PointXYZRGB>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZRGB>);
+  b.setSearchMethod(tree); // the user's search method is used instead of the batched FLANN index
+  b.reconstruct(mesh);
+  EXPECT_FALSE(mesh.polygons.empty());
+  for (const auto& p : verticesOf(mesh))
+    EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), 1.0, 0.03);
+}
+
+TEST(SimplexMeshReconstruction, ProgressCallbackCancels)
+{
+  auto cloud = sphereCloud<pcl::PointXYZ>(1000, 1.0f);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  int last = 0;
+  s.setProgressCallback([&](int iteration, int stage, double residual) {
+    EXPECT_TRUE(stage == 1 || stage == 2);
+    EXPECT_TRUE(std::isfinite(residual));
+    last = iteration;
+    return iteration < 7;
+  });
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  EXPECT_EQ(last, 7);
+  EXPECT_TRUE(s.getResult().cancelled);
+  EXPECT_FALSE(mesh.polygons.empty()); // the mesh reached so far is output
+}
+
+TEST(SimplexMeshReconstruction, InitialMeshFromAPolygonMesh)
+{
+  // A closed cube as the initial mesh (converted to its dual), and an open one rejected.
+  pcl::PointCloud<pcl::PointXYZ> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.push_back(pcl::PointXYZ((i & 1) ? 2.f : -2.f, (i & 2) ? 2.f : -2.f, (i & 4) ? 2.f : -2.f));
+  pcl::PolygonMesh cube;
+  pcl::toPCLPointCloud2(corners, cube.cloud);
+  const int tris[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                           {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& t : tris) {
+    pcl::Vertices v;
+    v.vertices = {t[0], t[1], t[2]};
+    cube.polygons.push_back(v);
+  }
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  ASSERT_TRUE(s.setInitialMesh(cube));
+  pcl::PolygonMesh open = cube;
+  open.polygons.pop_back();
+  EXPECT_FALSE(s.setInitialMesh(open));
+  ASSERT_TRUE(s.setInitialMesh(cube));
+  s.setMaxVertices(12 * 16);
+  s.setIterations(150);
+  auto cloud = sphereCloud<pcl::PointXYZ>(3000, 1.0f);
+  s.setInputCloud(cloud);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  EXPECT_EQ(s.getSimplexMesh().numVertices(), 12u * 16u); // 12 -> 48 -> 192
+  EXPECT_FALSE(mesh.polygons.empty());
+}
