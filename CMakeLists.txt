@@ -32,6 +32,7 @@ if(PCL_SIMPLEX_SANITIZE)
 endif()
 
 find_package(OpenMP)
+find_package(Boost 1.71 REQUIRED) # header-only parts (Boost.Geometry R-tree in the core)
 
 # Real third-party data (read-only) beside the repository; tests skip what is missing.
 set(PCL_SIMPLEX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -61,6 +62,7 @@ if(PCL_SIMPLEX_WITH_PCL)
   option(PCL_SIMPLEX_WITH_EVAL "Build the mesh evaluation library and tool" ON)
   if(PCL_SIMPLEX_WITH_IO)
     include(cmake/targets_io.cmake OPTIONAL)
+    include(cmake/targets_organized.cmake OPTIONAL)
   endif()
   if(PCL_SIMPLEX_WITH_EVAL)
     include(cmake/targets_eval.cmake OPTIONAL)

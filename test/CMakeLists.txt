@@ -33,3 +33,11 @@ if(PCL_SIMPLEX_WITH_PCL)
     gtest_discover_tests(test_reconstruct_tool TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
   endif()
 endif()
+
+if(PCL_SIMPLEX_WITH_PCL)
+  # find_package(pcl_simplex) from the install tree, in a separate CMake project.
+  add_test(NAME consumer_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(consumer_package PROPERTIES TIMEOUT 600)
+endif()

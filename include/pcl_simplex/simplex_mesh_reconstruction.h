@@ -102,6 +102,10 @@ public:
   inline void setInitialMesh(const pcl_simplex::SimplexMesh& mesh) { initial_ = std::make_shared<pcl_simplex::SimplexMesh>(mesh); }
   /** \brief Back to the default enclosing sphere. */
   inline void clearInitialMesh() { initial_.reset(); }
+  /** \brief Use this closest-point query instead of a search tree, e.g. the O(1) projection of an
+    *  organized range image (pcl_simplex::io::makeCylindricalClosestPoint / makePinholeClosestPoint).
+    *  It must index the same finite input points; nullptr restores the default. */
+  inline void setClosestPointQuery(std::shared_ptr<const pcl_simplex::ClosestPointQuery> query) { query_ = std::move(query); }
   /** \brief Called after every iteration; returning false cancels (the current mesh is output). */
   inline void setProgressCallback(ProgressCallback cb) { progress_ = std::move(cb); }
 
@@ -125,6 +129,7 @@ private:
   pcl_simplex::ReconstructionParams params_;
   bool output_polygons_ = false;
   std::shared_ptr<pcl_simplex::SimplexMesh> initial_;
+  std::shared_ptr<const pcl_simplex::ClosestPointQuery> query_;
   ProgressCallback progress_;
   pcl_simplex::ReconstructionResult result_;
 };

@@ -6,7 +6,6 @@ add_library(pcl_simplex_core
   triangulation.cpp
   geometry.cpp
   closest_point.cpp
-  point_grid.cpp
   neighborhoods.cpp
   deformation.cpp
   subdivision.cpp
@@ -23,6 +22,7 @@ target_compile_features(pcl_simplex_core PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_simplex_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+target_link_libraries(pcl_simplex_core PRIVATE Boost::headers)
 pcl_simplex_set_warnings(pcl_simplex_core)
 install(TARGETS pcl_simplex_core EXPORT pcl_simplexTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

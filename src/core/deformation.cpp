@@ -1,8 +1,11 @@
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/errors.h>
-#include <pcl_simplex/core/point_grid.h>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <string>
 
@@ -22,7 +25,6 @@ requireRange(double value, double lo, double hi, bool lo_open, const char* name)
 constexpr std::uint8_t kNoContour = 255;
 constexpr double kMaxFootRatio = 0.95; // d / r used in the reference height
 constexpr double kMaxStepOverReferenceEdge = 2.0;
-constexpr double kAssignShells = 6.0; // grid search reach, in cells (edge lengths)
 
 } // namespace
 
@@ -163,20 +165,31 @@ Deformer::computeReverseAttraction()
   const auto& twin = mesh_.rawTwin();
   const long m = static_cast<long>(pts.size());
   if (assigned_step_ < 0 || steps_ - assigned_step_ >= params_.reassign_every || assignment_.size() != pts.size()) {
-    // Exact assignment through a hash grid of edge-sized cells; the search is capped at a few
-    // shells, so data far from every vertex (early in the fit) stays unassigned (the
-    // vertex-to-data force brings the mesh closer first).
-    std::vector<std::uint8_t> dead(n, 0);
-    for (std::size_t v = 0; v < n; ++v)
-      dead[v] = mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))) ? 0 : 1;
-    PointGrid grid;
-    const double cell = std::max(reference_edge_, 1e-12);
-    grid.build(pos, cell, &dead);
-    const double reach = std::min(radius, kAssignShells * cell);
+    // Exact assignment through an R-tree over the live vertices (Boost.Geometry, bulk-loaded);
+    // its nearest query costs O(log V) however far the data point is.
+    namespace bg = boost::geometry;
+    namespace bgi = boost::geometry::index;
+    using BoxPoint = bg::model::point<double, 3, bg::cs::cartesian>;
+    using Entry = std::pair<BoxPoint, std::uint32_t>;
+    std::vector<Entry> entries;
+    entries.reserve(mesh_.numVertices());
+    for (VertexId v : mesh_.vertices()) {
+      const Vec3& p = pos[v.idx()];
+      entries.emplace_back(BoxPoint(p.x, p.y, p.z), v.idx());
+    }
+    const bgi::rtree<Entry, bgi::quadratic<16>> tree(entries.begin(), entries.end());
     assignment_.resize(pts.size());
-#pragma omp parallel for schedule(dynamic, 512)
-    for (long i = 0; i < m; ++i)
-      assignment_[i] = grid.nearest(pts[i], reach);
+    const double r2 = radius * radius;
+#pragma omp parallel
+    {
+      std::vector<Entry> hit;
+#pragma omp for schedule(dynamic, 512)
+      for (long i = 0; i < m; ++i) {
+        hit.clear();
+        tree.query(bgi::nearest(BoxPoint(pts[i].x, pts[i].y, pts[i].z), 1), std::back_inserter(hit));
+        assignment_[i] = (!hit.empty() && squaredNorm(pos[hit[0].second] - pts[i]) <= r2) ? hit[0].second : kInvalidIndex;
+      }
+    }
     assigned_step_ = steps_;
   }
   else {

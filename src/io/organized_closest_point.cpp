@@ -568,15 +568,16 @@ PinholeGridClosestPoint::PinholeGridClosestPoint(OrganizedGrid grid,
       const Vec3& s = grid_.at(r, c);
       if (!OrganizedGrid::isValid(s))
         continue;
-      const std::string where = "sample (row " + std::to_string(r) + ", col " + std::to_string(c) +
-                                ") = " + vec(s);
+      auto where = [&] {
+        return "sample (row " + std::to_string(r) + ", col " + std::to_string(c) + ") = " + vec(s);
+      };
       if (!(s.z > 0.0))
-        throw InvalidInputError(std::string(who) + ": " + where +
+        throw InvalidInputError(std::string(who) + ": " + where() +
                                 " has z <= 0, expected every sample in front of the camera");
       const double u = k_.fx * s.x / s.z + k_.cx, v = k_.fy * s.y / s.z + k_.cy;
       const double du = std::fabs(u - c), dv = std::fabs(v - r);
       if (du > tolerance || dv > tolerance)
-        throw InvalidInputError(std::string(who) + ": " + where + " reprojects to (col " + num(u) +
+        throw InvalidInputError(std::string(who) + ": " + where() + " reprojects to (col " + num(u) +
                                 ", row " + num(v) + "), more than " + num(tolerance) +
                                 " px from its pixel: the intrinsics (fx = " + num(k_.fx) +
                                 ", fy = " + num(k_.fy) + ", cx = " + num(k_.cx) + ", cy = " +

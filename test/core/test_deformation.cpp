@@ -5,7 +5,6 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/neighborhoods.h>
-#include <pcl_simplex/core/point_grid.h>
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/subdivision.h>
 
@@ -323,35 +322,6 @@ TEST(Neighborhoods, RingSizesOnAHexagonalRegion)
   }
   EXPECT_GT(regular, m.numVertices() / 2);
   EXPECT_THROW(computeNeighborhoods(m, -1), InvalidInputError);
-}
-
-TEST(PointGrid, NearestMatchesBruteForce)
-{
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<Vec3> pts(3000);
-  for (Vec3& p : pts)
-    p = {u(rng), u(rng), u(rng)};
-  PointGrid grid;
-  grid.build(pts, 0.07);
-  for (int i = 0; i < 2000; ++i) {
-    const Vec3 q{1.3 * u(rng), 1.3 * u(rng), 1.3 * u(rng)};
-    const double radius = 0.3 * std::abs(u(rng));
-    std::uint32_t best = kInvalidIndex;
-    double bd = radius * radius;
-    for (std::uint32_t k = 0; k < pts.size(); ++k)
-      if (squaredNorm(pts[k] - q) <= bd) {
-        bd = squaredNorm(pts[k] - q);
-        best = k;
-      }
-    const std::uint32_t got = grid.nearest(q, radius);
-    if (best == kInvalidIndex)
-      EXPECT_EQ(got, kInvalidIndex);
-    else {
-      ASSERT_NE(got, kInvalidIndex);
-      EXPECT_DOUBLE_EQ(squaredNorm(pts[got] - q), bd);
-    }
-  }
 }
 
 TEST(Subdivision, QuadruplesVerticesAndKeepsTopology)

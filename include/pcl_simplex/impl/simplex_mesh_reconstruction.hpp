@@ -69,16 +69,22 @@ SimplexMeshReconstruction<PointInT>::fit()
     // The user's search method if set (queried point by point); otherwise FLANN's kd-tree (the
     // index pcl::KdTreeFLANN wraps), queried in batches, also for organized clouds.
     std::unique_ptr<pcl_simplex::ClosestPointQuery> query;
-    if (tree_) {
+    if (query_) {
+      if (query_->size() != points.size())
+        PCL_WARN("[pcl::%s::reconstruct] The closest-point query indexes %zu points, the input has %zu finite ones.\n",
+                 getClassName().c_str(), query_->size(), points.size());
+    }
+    else if (tree_) {
       tree_->setInputCloud(input_, finite);
       query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
     }
     else
       query = std::make_unique<pcl_simplex::FlannClosestPoint>(points);
+    const pcl_simplex::ClosestPointQuery& active = query_ ? *query_ : *query;
     pcl_simplex::ProgressCallback cb;
     if (progress_)
       cb = [this](const pcl_simplex::ProgressInfo& info) { return progress_(info.iteration, info.stage, info.residual); };
-    result_ = pcl_simplex::reconstructSurface(points, *query, params_, initial_.get(), cb);
+    result_ = pcl_simplex::reconstructSurface(points, active, params_, initial_.get(), cb);
   } catch (const std::exception& e) {
     PCL_ERROR("[pcl::%s::reconstruct] %s\n", getClassName().c_str(), e.what());
     result_ = {};

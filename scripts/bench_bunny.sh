@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Bunny benchmark (issue 3): the 10 Stanford scans posed by bun.conf, every 10th point (36,228
+# points, no normals for the simplex mesh; per-scan sensor-oriented normals for Poisson).
+# Runs pcl_simplex_reconstruct (defaults) and pcl_poisson_reconstruction -depth 8 RUNS times each
+# (wall-clock median), evaluates both against bun_zipper.ply, writes out/bench/bunny.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+RUNS=${RUNS:-3}
+DATA=${DATA:-../shared/data/stanford_bunny}
+OUT=out/bench
+mkdir -p "$OUT"
+bin=build/bin
+[ -x "$bin/pcl_simplex_reconstruct" ] || ./scripts/build.sh
+"$bin/pcl_simplex_merge_scans" "$DATA/data/bun.conf" "$OUT/bunny_36k.pcd" -every 10 > /dev/null
+"$bin/pcl_simplex_merge_scans" "$DATA/data/bun.conf" "$OUT/bunny_36k_normals.pcd" -every 10 -normals > /dev/null
+ref="$DATA/reconstruction/bun_zipper.ply"
+
+median() { sort -n | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
+timeit() { # timeit outfile cmd...
+  local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null 2>&1; t1=$(date +%s.%N); echo "$t1 - $t0" | bc -l; }
+
+declare -A wall
+for method in simplex poisson; do
+  times=()
+  for i in $(seq "$RUNS"); do
+    if [ $method = simplex ]; then
+      times+=("$(timeit "$bin/pcl_simplex_reconstruct" "$OUT/bunny_36k.pcd" "$OUT/simplex.ply" -quiet)")
+    else
+      times+=("$(timeit pcl_poisson_reconstruction "$OUT/bunny_36k_normals.pcd" "$OUT/poisson.vtk" -depth 8)")
+    fi
+  done
+  wall[$method]=$(printf '%s\n' "${times[@]}" | median)
+done
+"$bin/pcl_simplex_evaluate" "$OUT/simplex.ply" "$ref" -json > "$OUT/simplex.json" 2> /dev/null
+"$bin/pcl_simplex_evaluate" "$OUT/poisson.vtk" "$ref" -json > "$OUT/poisson.json" 2> /dev/null
+python3 - "$OUT" "${wall[simplex]}" "${wall[poisson]}" "$RUNS" <<'PY'
+import json, sys
+out, ts, tp, runs = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+rows = []
+for name, t, f in [("pcl_simplex (defaults, no normals)", ts, "simplex.json"), ("PCL Poisson depth 8 (oriented normals)", tp, "poisson.json")]:
+    j = json.load(open(f"{out}/{f}"))
+    topo = j.get("topology", {})
+    rows.append((name, j["chamfer_l1"], j["hd95"], j["normal_consistency"], topo.get("referenced_vertices"),
+                 topo.get("boundary_edges"), topo.get("nonmanifold_edges"), topo.get("self_intersecting_pairs"), topo.get("watertight"), t))
+lines = ["| method | Chamfer-L1 | HD95 | normal consistency | vertices | boundary edges | non-manifold edges | self-intersecting pairs | watertight | wall time (s, median of %s) |" % runs,
+         "|---|---|---|---|---|---|---|---|---|---|"]
+for r in rows:
+    lines.append("| %s | %.3e | %.3e | %.4f | %s | %s | %s | %s | %s | %.2f |" % r)
+lines.append("")
+lines.append("simplex / Poisson wall-time ratio: %.2f" % (ts / tp))
+open(f"{out}/bunny.md", "w").write("\n".join(lines) + "\n")
+print("\n".join(lines))
+PY
