@@ -42,6 +42,7 @@ printHelp(const char* name)
              d.convergence);
   print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
              d.data_attraction);
+  print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point (default: 8)\n");
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
   print_info("    -init mesh.{ply,vtk,obj} : closed triangle mesh to start from instead of a sphere\n");
   print_info("    -polygons            : write the simplex faces as polygons instead of triangles\n");
@@ -50,7 +51,7 @@ printHelp(const char* name)
 
 const char* const kValueOptions[] = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
                                      "-damping", "-rigidity", "-min_rigidity", "-distance", "-initial_distance",
-                                     "-convergence", "-threads", "-init", "-attraction"};
+                                     "-convergence", "-threads", "-init", "-attraction", "-neighbors"};
 const char* const kSwitches[] = {"-polygons", "-quiet", "-h", "--help"};
 
 bool
@@ -151,6 +152,13 @@ main(int argc, char** argv)
     print_error("Invalid parameter: %s\n", e.what());
     return 1;
   }
+  int neighbors = 8;
+  if (!parseChecked(argc, argv, "-neighbors", neighbors))
+    return 1;
+  if (neighbors < 1 || neighbors > 64) {
+    print_error("Invalid parameter: neighbors = %d, expected 1 to 64\n", neighbors);
+    return 1;
+  }
   const bool quiet = find_switch(argc, argv, "-quiet");
 
   TicToc total;
@@ -174,6 +182,7 @@ main(int argc, char** argv)
   pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
   simplex.setParameters(p);
   simplex.setOutputPolygons(find_switch(argc, argv, "-polygons"));
+  simplex.setNeighbors(neighbors);
   std::string init;
   if (parse_argument(argc, argv, "-init", init) >= 0) {
     pcl::PolygonMesh init_mesh;

@@ -23,6 +23,10 @@ class FlannClosestPoint : public ClosestPointQuery
 public:
   /** \throw InvalidInputError when points is empty or has non-finite coordinates. */
   explicit FlannClosestPoint(const std::vector<Vec3>& points);
+  /** \brief Answer batch queries with the mean of the k nearest points (within the distance bound)
+    *  instead of the single nearest one, which averages out scanner noise and registration offsets
+    *  between overlapping scans (default 1). */
+  void setNeighbors(int k);
   ~FlannClosestPoint() override;
   bool closest(const Vec3& query, double max_distance, Vec3& point) const override;
   /** \brief Not reentrant (reuses internal buffers); call from one thread at a time. */
@@ -33,6 +37,7 @@ public:
 private:
   struct Impl;
   std::vector<float> points_;
+  int k_ = 1;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -86,6 +86,10 @@ public:
   /** \brief Weight of the data-to-mesh attraction, 0 = the paper's vertex-to-data force only (default 1). */
   inline void setDataAttraction(double w) { params_.data_attraction = w; }
   inline double getDataAttraction() const { return params_.data_attraction; }
+  /** \brief Attract each vertex to the mean of its k nearest data points (default 8; 1 = the
+    *  closest point, as in the paper). Only with the default search (no setSearchMethod). */
+  inline void setNeighbors(int k) { neighbors_ = k; }
+  inline int getNeighbors() const { return neighbors_; }
   /** \brief OpenMP threads, 0 = default (default 0). */
   inline void setNumberOfThreads(int n) { params_.threads = n; }
   inline int getNumberOfThreads() const { return params_.threads; }
@@ -128,6 +132,7 @@ protected:
 private:
   pcl_simplex::ReconstructionParams params_;
   bool output_polygons_ = false;
+  int neighbors_ = 8;
   std::shared_ptr<pcl_simplex::SimplexMesh> initial_;
   std::shared_ptr<const pcl_simplex::ClosestPointQuery> query_;
   ProgressCallback progress_;

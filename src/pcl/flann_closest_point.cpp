@@ -3,7 +3,9 @@
 
 #include <flann/flann.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -39,6 +41,14 @@ FlannClosestPoint::FlannClosestPoint(const std::vector<Vec3>& points) : impl_(st
 
 FlannClosestPoint::~FlannClosestPoint() = default;
 
+void
+FlannClosestPoint::setNeighbors(int k)
+{
+  if (k < 1 || k > 64)
+    throw InvalidInputError("FlannClosestPoint: neighbours = " + std::to_string(k) + ", expected 1 to 64");
+  k_ = std::min<int>(k, static_cast<int>(size()));
+}
+
 bool
 FlannClosestPoint::closest(const Vec3& query, double max_distance, Vec3& point) const
 {
@@ -73,23 +83,32 @@ FlannClosestPoint::closestBatch(const Vec3* queries, std::size_t n, double max_d
     if (!std::isfinite(q[3 * i]) || !std::isfinite(q[3 * i + 1]) || !std::isfinite(q[3 * i + 2]))
       q[3 * i] = q[3 * i + 1] = q[3 * i + 2] = 0.0f; // answered, then rejected below
   }
-  impl_->indices.assign(n, -1);
-  impl_->distances.assign(n, 0.0f);
+  const std::size_t k = static_cast<std::size_t>(k_);
+  impl_->indices.assign(n * k, -1);
+  impl_->distances.assign(n * k, 0.0f);
   flann::Matrix<float> qm(q.data(), n, 3);
-  flann::Matrix<int> im(impl_->indices.data(), n, 1);
-  flann::Matrix<float> dm(impl_->distances.data(), n, 1);
+  flann::Matrix<int> im(impl_->indices.data(), n, k);
+  flann::Matrix<float> dm(impl_->distances.data(), n, k);
   flann::SearchParams params(-1, 0.0f, false);
 #ifdef _OPENMP
   params.cores = omp_get_max_threads();
 #endif
-  impl_->index->knnSearch(qm, im, dm, 1, params);
+  impl_->index->knnSearch(qm, im, dm, k, params);
   const double r2 = max_distance * max_distance;
   for (std::size_t i = 0; i < n; ++i) {
-    const int k = impl_->indices[i];
-    const bool ok = k >= 0 && isFinite(queries[i]) && static_cast<double>(impl_->distances[i]) <= r2;
+    Vec3 sum{0, 0, 0};
+    int count = 0;
+    for (std::size_t j = 0; j < k; ++j) {
+      const int idx = impl_->indices[i * k + j];
+      if (idx < 0 || static_cast<double>(impl_->distances[i * k + j]) > r2)
+        continue;
+      sum += Vec3{points_[3 * idx], points_[3 * idx + 1], points_[3 * idx + 2]};
+      ++count;
+    }
+    const bool ok = count > 0 && isFinite(queries[i]);
     found[i] = ok ? 1 : 0;
     if (ok)
-      points[i] = {points_[3 * k], points_[3 * k + 1], points_[3 * k + 2]};
+      points[i] = sum / static_cast<double>(count);
   }
 }
 

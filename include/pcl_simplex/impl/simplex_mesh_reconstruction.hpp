@@ -78,8 +78,11 @@ SimplexMeshReconstruction<PointInT>::fit()
       tree_->setInputCloud(input_, finite);
       query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
     }
-    else
-      query = std::make_unique<pcl_simplex::FlannClosestPoint>(points);
+    else {
+      auto flann = std::make_unique<pcl_simplex::FlannClosestPoint>(points);
+      flann->setNeighbors(neighbors_);
+      query = std::move(flann);
+    }
     const pcl_simplex::ClosestPointQuery& active = query_ ? *query_ : *query;
     pcl_simplex::ProgressCallback cb;
     if (progress_)
