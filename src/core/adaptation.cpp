@@ -72,6 +72,47 @@ planeBasis(const Vec3& n, Vec3& u, Vec3& v)
   v = cross(n, u);
 }
 
+/** Height of the midpoint of a circular arc of curvature H over its chord of half-length r
+  * (signed like H): L(r, 0, asin(r H)) = r tan(phi / 2). */
+double
+arcLift(double r, double H)
+{
+  if (!(r > 0.0) || !std::isfinite(H))
+    return 0.0;
+  const double lift = lFunction(r, 0.0, std::asin(std::clamp(r * H, -1.0, 1.0)));
+  return std::isfinite(lift) ? lift : 0.0;
+}
+
+/** Robust local mean curvature of the edge u - w: the median of the signed H of u, w and their
+  * other neighbours (6 vertices, degenerate ones skipped). The discrete H of a single vertex is
+  * ill-conditioned where the vertex is nearly in its neighbour plane (e.g. a vertex recently
+  * inserted on an edge: its height is the small arc sagitta), so one noisy value must not decide
+  * the height of a new vertex. */
+double
+localMeanCurvature(const SimplexMesh& mesh, VertexId u, VertexId w)
+{
+  std::array<VertexId, 6> ring{{u, w, VertexId(), VertexId(), VertexId(), VertexId()}};
+  std::size_t count = 2;
+  for (VertexId c : {u, w})
+    for (VertexId nb : mesh.neighbors(c))
+      if (std::find(ring.begin(), ring.begin() + static_cast<long>(count), nb) == ring.begin() + static_cast<long>(count) &&
+          count < ring.size())
+        ring[count++] = nb;
+  std::array<double, 6> h{};
+  std::size_t nh = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const VertexGeometry g = vertexGeometry(mesh, ring[i]);
+    if ((g.flags & kDegenerateNeighbors) == 0 && std::isfinite(g.mean_curvature))
+      h[nh++] = g.mean_curvature;
+  }
+  if (nh == 0)
+    return 0.0;
+  for (std::size_t i = 1; i < nh; ++i) // insertion sort of at most 6 values
+    for (std::size_t k = i; k > 0 && h[k] < h[k - 1]; --k)
+      std::swap(h[k], h[k - 1]);
+  return nh % 2 == 1 ? h[nh / 2] : 0.5 * (h[nh / 2 - 1] + h[nh / 2]);
+}
+
 void
 addUnique(std::vector<FaceId>& list, FaceId f)
 {
@@ -89,19 +130,49 @@ splitFaceImpl(SimplexMesh& mesh, FaceId f, bool equalize, std::vector<FaceId>& t
   const std::size_t k = darts.size();
   const std::size_t j = k / 2;
   const std::size_t pairs = (k % 2 == 0) ? k / 2 : k;
+  // Face plane, for the area balance of the two halves.
+  const Vec3 c = faceCentroid(mesh, f);
+  Vec3 area_vector{0, 0, 0};
+  for (std::size_t i = 0; i < k; ++i)
+    area_vector += cross(mesh.position(SimplexMesh::vertexOf(darts[i])) - c,
+                         mesh.position(SimplexMesh::vertexOf(darts[(i + 1) % k])) - c);
+  Vec3 u{1, 0, 0}, v{0, 1, 0};
+  const Vec3 nrm = normalized(area_vector);
+  if (squaredNorm(nrm) > 0.0)
+    planeBasis(nrm, u, v);
+  auto signedArea = [&](const std::vector<Vec3>& poly) {
+    double a2 = 0.0;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vec3 p = poly[i] - c, q = poly[(i + 1) % poly.size()] - c;
+      a2 += dot(p, u) * dot(q, v) - dot(q, u) * dot(p, v);
+    }
+    return 0.5 * a2;
+  };
   std::size_t best = 0;
   double best_score = std::numeric_limits<double>::infinity();
   auto farDegree = [&](FaceId g) { return mesh.isBoundary(g) ? 6 : mesh.faceDegree(g); };
+  std::vector<Vec3> half1, half2;
   for (std::size_t i = 0; i < pairs; ++i) {
     const DartId a = darts[i], b = darts[(i + j) % k];
     const Vec3 ma = 0.5 * (mesh.position(SimplexMesh::vertexOf(a)) + mesh.position(mesh.headOf(a)));
     const Vec3 mb = 0.5 * (mesh.position(SimplexMesh::vertexOf(b)) + mesh.position(mesh.headOf(b)));
+    // Halves (x, a1 .. b0, y) and (y, b1 .. a0, x).
+    half1.assign(1, ma);
+    for (std::size_t s = 1; s <= j; ++s)
+      half1.push_back(mesh.position(SimplexMesh::vertexOf(darts[(i + s) % k])));
+    half1.push_back(mb);
+    half2.assign(1, mb);
+    for (std::size_t s = j + 1; s <= k; ++s)
+      half2.push_back(mesh.position(SimplexMesh::vertexOf(darts[(i + s) % k])));
+    half2.push_back(ma);
+    const double a1 = std::max(0.0, signedArea(half1)), a2 = std::max(0.0, signedArea(half2));
+    const double balance = (a1 + a2) > 0.0 ? std::min(a1, a2) / (a1 + a2) : 0.0; // in [0, 1/2]
     const FaceId ga = mesh.faceOf(mesh.twin(a)), gb = mesh.faceOf(mesh.twin(b));
     double penalty = 1.0 + kCutDegreePenalty * (farDegree(ga) + farDegree(gb) - 12);
     if (ga == gb)
       penalty += kSharedFarFacePenalty;
     penalty = std::max(penalty, 0.1);
-    const double score = norm(ma - mb) * penalty;
+    const double score = norm(ma - mb) * penalty / std::max(balance, 1e-9);
     if (score < best_score) {
       best_score = score;
       best = i;
@@ -356,11 +427,8 @@ edgeMidpointOnSurface(const SimplexMesh& mesh, DartId d)
   const Vec3 n = normalized(gu.normal + gw.normal);
   if (squaredNorm(n) == 0.0)
     return m;
-  const double H = 0.5 * (finiteOr(gu.mean_curvature, 0.0) + finiteOr(gw.mean_curvature, 0.0));
-  const double r = 0.5 * norm(pw - pu);
-  const double phi = std::asin(std::clamp(r * H, -1.0, 1.0));
-  const double lift = lFunction(r, 0.0, phi);
-  const Vec3 out = m + lift * n;
+  const double H = localMeanCurvature(mesh, u, w);
+  const Vec3 out = m + arcLift(0.5 * norm(pw - pu), H) * n;
   return isFinite(out) ? out : m;
 }
 
@@ -405,17 +473,19 @@ equalizeFaceDegrees(SimplexMesh& mesh, const std::vector<FaceId>& faces, std::si
     const Vec3 p2 = mesh.position(mesh.headOf(SimplexMesh::rotCw(d)));
     const Vec3 q1 = mesh.position(mesh.headOf(SimplexMesh::rotCcw(e)));
     const Vec3 q2 = mesh.position(mesh.headOf(SimplexMesh::rotCw(e)));
-    const Vec3 n = normalized(vertexGeometry(mesh, p).normal + vertexGeometry(mesh, q).normal);
+    const VertexGeometry gp = vertexGeometry(mesh, p), gq = vertexGeometry(mesh, q);
+    const Vec3 n = normalized(gp.normal + gq.normal);
+    const double H = localMeanCurvature(mesh, p, q);
+    // Midpoint of the arc of curvature H between X and Y (flat midpoint when H = 0).
+    auto arcMid = [&](const Vec3& X, const Vec3& Y) { return 0.5 * (X + Y) + arcLift(0.5 * norm(Y - X), H) * n; };
     const FaceId changed[4] = {mesh.faceOf(d), mesh.faceOf(e), mesh.faceOf(SimplexMesh::rotCcw(d)),
                                mesh.faceOf(SimplexMesh::rotCcw(e))};
-    const Vec3 m = 0.5 * (mesh.position(p) + mesh.position(q));
+    const Vec3 top = arcMid(mesh.position(p), mesh.position(q));
     const DartId r = exchangeEdge(mesh, d, EdgeTurn::CounterClockwise);
     PCL_SIMPLEX_CHECK(r.isValid(), "equalizeFaceDegrees: exchange refused after canExchangeEdge()");
     // Counter-clockwise turn: p is now adjacent to p1 and q2, q to p2 and q1.
-    Vec3 t = ((p1 + q2) - (p2 + q1)) / 8.0;
-    t -= dot(t, n) * n;
-    mesh.setPosition(p, m + t);
-    mesh.setPosition(q, m - t);
+    mesh.setPosition(p, arcMid(top, arcMid(p1, q2)));
+    mesh.setPosition(q, arcMid(top, arcMid(p2, q1)));
     ++done;
     for (FaceId g : changed) {
       addUnique(set, g);

@@ -123,6 +123,16 @@ canRemoveEdge(const SimplexMesh& mesh, DartId d)
       if (u == w)
         return false;
   }
+  // Dual link condition: f and f2 have no common neighbouring face besides ga and gb (otherwise
+  // the merged face would meet that face along two separate edges: a pinched, thin neck).
+  for (DartId u : mesh.faceDarts(f)) {
+    const FaceId h = mesh.faceOf(mesh.twin(u));
+    if (h == f2 || h == ga || h == gb)
+      continue;
+    for (DartId w : mesh.faceDarts(f2))
+      if (mesh.faceOf(mesh.twin(w)) == h)
+        return false;
+  }
   // Simulate the reconnection a0 - a1 (through x) and b0 - b1 (through y).
   const VertexId a0 = head(mesh, SimplexMesh::rotCcw(d)), a1 = head(mesh, SimplexMesh::rotCw(d));
   const VertexId b0 = head(mesh, SimplexMesh::rotCcw(e)), b1 = head(mesh, SimplexMesh::rotCw(e));

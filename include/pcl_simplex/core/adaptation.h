@@ -164,7 +164,10 @@ std::size_t countFacesAbove(const SimplexMesh& mesh, const std::vector<double>& 
 /** \brief Point of the local surface "above" the midpoint of edge(d), used for new vertices.
   *
   * Surface edge: with u, w the endpoints, m = (u + w) / 2, r = |w - u| / 2, n = normalised sum of
-  * the endpoints' neighbour-plane normals and H = (H_u + H_w) / 2 (signed mean curvatures):
+  * the endpoints' neighbour-plane normals and H the median of the signed mean curvatures of u, w
+  * and their four other neighbours (the "interpolated H"; the median because the discrete H of one
+  * vertex is ill-conditioned when it lies nearly in its neighbour plane, as a vertex just inserted
+  * on an edge does, and one wrong value must not decide the height):
   * \code
   *   x = m + L(r, 0, asin(clamp(r H, -1, 1))) n,     L(r, 0, phi) = r tan(phi / 2)
   * \endcode
@@ -197,10 +200,13 @@ std::vector<VertexId> splitFace(SimplexMesh& mesh, FaceId f, bool equalize = tru
   * decrease sum_f (deg f - 6)^2, i.e. with n1 + n2 - n3 - n4 > 2 (exchangeDegreeGain() < 0), best
   * first, at most max_exchanges. Terminates because the integer energy strictly decreases.
   *
-  * Each exchanged edge p - q is re-placed so that it crosses its new faces: with m = (p + q) / 2,
-  * t = ((sum of p's two new outer neighbours) - (sum of q's)) / 8 made tangent to the normalised sum
-  * of the two vertex normals, p <- m + t and q <- m - t. On a regular layout this is exact; on a
-  * smooth surface the new points lie on it to second order, like p and q (|t| ~ |p - q| / 2).
+  * Each exchanged edge p - q is re-placed so that it crosses its new faces. With n the normalised sum
+  * of the vertex normals of p and q, H the median curvature of edgeMidpointOnSurface() and arc(X, Y) =
+  * (X + Y) / 2 + L(|XY| / 2, 0, asin(H |XY| / 2)) n the midpoint of the arc of curvature H between X
+  * and Y (the rule of edgeMidpointOnSurface()): S = arc(p, q), p <- arc(S, arc(p1, q2)),
+  * q <- arc(S, arc(p2, q1)) (p1, q2 the new outer neighbours of p, p2, q1 those of q). On a regular
+  * planar layout this is the exact dual flip; on a sphere the new points stay on it (the normal's
+  * tilt only enters through the small arc heights).
   * \param[out] touched when not null, receives the faces whose cycle changed (may repeat)
   * \return the number of exchanges done. */
 std::size_t equalizeFaceDegrees(SimplexMesh& mesh, const std::vector<FaceId>& faces, std::size_t max_exchanges = 8,
