@@ -43,6 +43,10 @@ printHelp(const char* name)
   print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
              d.data_attraction);
   print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point (default: 8)\n");
+  print_info("    -gamma G             : metric-parameter adaptation gain, 0 = off (default: %g)\n", d.gamma);
+  print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adapt_every);
+  print_info("    -refine T            : refinement threshold, fraction of the initial mean face area, 0 = off (default: %g)\n",
+             d.refine);
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
   print_info("    -init mesh.{ply,vtk,obj} : closed triangle mesh to start from instead of a sphere\n");
   print_info("    -polygons            : write the simplex faces as polygons instead of triangles\n");
@@ -51,7 +55,8 @@ printHelp(const char* name)
 
 const char* const kValueOptions[] = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
                                      "-damping", "-rigidity", "-min_rigidity", "-distance", "-initial_distance",
-                                     "-convergence", "-threads", "-init", "-attraction", "-neighbors"};
+                                     "-convergence", "-threads", "-init", "-attraction", "-neighbors",
+                                     "-gamma", "-adapt_every", "-refine"};
 const char* const kSwitches[] = {"-polygons", "-quiet", "-h", "--help"};
 
 bool
@@ -142,7 +147,8 @@ main(int argc, char** argv)
       !parseChecked(argc, argv, "-distance", p.distance) ||
       !parseChecked(argc, argv, "-initial_distance", p.initial_distance) ||
       !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
-      !parseChecked(argc, argv, "-attraction", p.data_attraction))
+      !parseChecked(argc, argv, "-attraction", p.data_attraction) || !parseChecked(argc, argv, "-gamma", p.gamma) ||
+      !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine))
     return 1;
   if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
     p.min_rigidity = p.rigidity;
@@ -227,8 +233,8 @@ main(int argc, char** argv)
   print_value("%zu", r.mesh.numSurfaceFaces());
   print_info(" faces (%zu output vertices, %zu polygons)\n",
              static_cast<std::size_t>(mesh.cloud.width) * mesh.cloud.height, mesh.polygons.size());
-  print_info("  iterations %d over %d levels, vertex-to-data distance mean %g, max %g\n", r.iterations, r.levels,
-             r.mean_distance, r.max_distance);
+  print_info("  iterations %d over %d levels, %d refinement passes (%zu faces split), vertex-to-data distance mean %g, max %g\n",
+             r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.mean_distance, r.max_distance);
   print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
   return 0;
 }

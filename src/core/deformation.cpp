@@ -80,6 +80,37 @@ DeformationState::reset(const SimplexMesh& mesh)
 }
 
 void
+DeformationState::refresh(const SimplexMesh& mesh, const std::vector<VertexId>& changed)
+{
+  const std::size_t n = mesh.vertexCapacity();
+  const std::size_t old = previous.size();
+  previous.resize(n);
+  alpha_weight.resize(n, 1.0);
+  beta_weight.resize(n, 1.0);
+  reference_eps.resize(n, {{1.0 / 3, 1.0 / 3, 1.0 / 3}});
+  reference_phi.resize(n, 0.0);
+  auto defaults = [&](std::size_t v) {
+    alpha_weight[v] = 1.0;
+    beta_weight[v] = 1.0;
+    reference_phi[v] = 0.0;
+    reference_eps[v] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}};
+    for (int i = 0; i < 3; ++i)
+      if (mesh.isBoundary(mesh.vertexFace(VertexId(static_cast<std::uint32_t>(v)), i))) {
+        reference_eps[v][i] = 0.5;
+        reference_eps[v][(i + 1) % 3] = 0.5;
+        reference_eps[v][(i + 2) % 3] = 0.0;
+      }
+  };
+  for (std::size_t v = old; v < n; ++v)
+    if (mesh.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+      defaults(v);
+  for (VertexId v : changed)
+    if (mesh.isAlive(v))
+      defaults(v.idx());
+  previous = mesh.positions();
+}
+
+void
 DeformationState::captureReferenceShape(const SimplexMesh& mesh)
 {
   SimplexGeometry g;

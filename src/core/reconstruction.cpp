@@ -1,6 +1,8 @@
+#include <pcl_simplex/core/adaptation.h>
 #include <pcl_simplex/core/builders.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/reconstruction.h>
+#include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/subdivision.h>
 
 #include <algorithm>
@@ -78,6 +80,16 @@ ReconstructionParams::validate() const
     throw InvalidInputError("initial distance = " + std::to_string(initial_distance) + ", expected >= distance (" +
                             std::to_string(distance) + ")");
   requireFraction(convergence, 0.0, 1.0, "convergence");
+  if (!std::isfinite(gamma) || gamma < 0.0 || gamma > 0.5)
+    throw InvalidInputError("gamma = " + std::to_string(gamma) + ", expected 0 (off) to 0.5");
+  if (adapt_every < 1)
+    throw InvalidInputError("adapt every = " + std::to_string(adapt_every) + ", expected >= 1");
+  if (!std::isfinite(refine) || refine < 0.0 || refine > 10.0)
+    throw InvalidInputError("refine = " + std::to_string(refine) + ", expected 0 (off) to 10");
+  if (refine_passes < 0 || refine_passes > 1000)
+    throw InvalidInputError("refine passes = " + std::to_string(refine_passes) + ", expected 0 to 1000");
+  if (refine_iterations < 1)
+    throw InvalidInputError("refine iterations = " + std::to_string(refine_iterations) + ", expected >= 1");
   if (threads < 0 || threads > 1024)
     throw InvalidInputError("threads = " + std::to_string(threads) + ", expected 0 (default) to 1024");
   DeformationParams d;
@@ -162,29 +174,19 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     const double distance = diag * params.initial_distance * std::pow(params.distance / params.initial_distance, t);
     runs.push_back({level, 2, rigidity, distance});
   }
-  int current_level = 0;
-  for (const Run& run : runs) {
-    if (result.cancelled)
-      break;
-    if (run.level != current_level) {
-      result.mesh = subdivide(result.mesh);
-      current_level = run.level;
-    }
-    state.reset(result.mesh);
-    DeformationParams dp;
-    dp.alpha = params.alpha;
-    dp.beta = params.beta;
-    dp.damping = params.damping;
-    dp.constraint = params.constraint;
-    dp.data_attraction = params.data_attraction;
-    dp.rigidity = run.rigidity;
-    dp.distance = run.distance;
-    Deformer deformer(result.mesh, state);
-    deformer.setParams(dp);
-    deformer.setData(&query);
-    deformer.setDataPoints(&points);
+  // Initial mean face area: the unit of the refinement threshold.
+  double initial_area = 0.0;
+  for (FaceId f : result.mesh.faces())
+    if (!result.mesh.isBoundary(f))
+      initial_area += faceArea(result.mesh, f);
+  initial_area /= std::max<std::size_t>(1, result.mesh.numSurfaceFaces());
+
+  // One deformation run of at most max_iterations; returns false when cancelled.
+  auto deform = [&](Deformer& deformer, const Run& run, int max_iterations, bool adaptive) {
     int calm = 0;
-    for (int it = 0; it < params.iterations; ++it) {
+    for (int it = 0; it < max_iterations; ++it) {
+      if (adaptive && params.gamma > 0.0 && it > 0 && it % params.adapt_every == 0)
+        adaptReferenceMetrics(result.mesh, deformer.geometry(), state.reference_eps, params.gamma);
       const StepReport r = deformer.step();
       ++total;
       result.mean_distance = r.mean_data_distance;
@@ -200,13 +202,80 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
         info.vertices = result.mesh.numVertices();
         info.residual = r.mean_data_distance;
         info.displacement = rel;
-        if (!progress(info)) {
-          result.cancelled = true;
-          break;
-        }
+        if (!progress(info))
+          return false;
       }
       if (calm >= 5 && it >= 10)
         break;
+    }
+    return true;
+  };
+  auto makeParams = [&](const Run& run) {
+    DeformationParams dp;
+    dp.alpha = params.alpha;
+    dp.beta = params.beta;
+    dp.damping = params.damping;
+    dp.constraint = params.constraint;
+    dp.data_attraction = params.data_attraction;
+    dp.rigidity = run.rigidity;
+    dp.distance = run.distance;
+    return dp;
+  };
+
+  int current_level = 0;
+  for (const Run& run : runs) {
+    if (result.cancelled)
+      break;
+    if (run.level != current_level) {
+      result.mesh = subdivide(result.mesh);
+      current_level = run.level;
+      state.reset(result.mesh); // new connectivity: default metrics, zero velocity
+    }
+    else if (state.previous.size() != result.mesh.vertexCapacity())
+      state.reset(result.mesh);
+    else
+      state.previous = result.mesh.positions(); // a new run starts at rest, keeps adapted metrics
+    Deformer deformer(result.mesh, state);
+    deformer.setParams(makeParams(run));
+    deformer.setData(&query);
+    deformer.setDataPoints(&points);
+    if (!deform(deformer, run, params.iterations, run.stage == 2))
+      result.cancelled = true;
+  }
+
+  // Adaptive refinement (stage 2 of the last level): split faces whose criterion exceeds the
+  // threshold, deform, repeat. Faces shrink with every split and max_vertices caps the count, so
+  // this terminates.
+  if (params.refine > 0.0 && !result.cancelled && !runs.empty()) {
+    const Run& last = runs.back();
+    const double threshold = params.refine * initial_area;
+    for (int pass = 0; pass < params.refine_passes && !result.cancelled; ++pass) {
+      if (result.mesh.numVertices() + 2 > static_cast<std::size_t>(params.max_vertices))
+        break;
+      const DeformationParams dp = makeParams(last);
+      SimplexGeometry geometry;
+      computeGeometry(result.mesh, geometry);
+      const std::size_t capacity = result.mesh.vertexCapacity();
+      std::vector<Vec3> target(capacity);
+      std::vector<std::uint8_t> found(capacity, 0);
+      query.closestBatch(result.mesh.positions().data(), capacity, dp.cutoff * dp.distance, target.data(), found.data());
+      std::vector<double> distance(capacity, -1.0);
+      for (std::size_t v = 0; v < capacity; ++v)
+        if (found[v])
+          distance[v] = norm(target[v] - result.mesh.positions()[v]);
+      const std::vector<double> criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
+      const RefineResult rr = refine(result.mesh, criterion, threshold, static_cast<std::size_t>(params.max_vertices));
+      if (rr.faces_split == 0)
+        break;
+      ++result.refinement_passes;
+      result.refined_faces += rr.faces_split;
+      state.refresh(result.mesh, rr.new_vertices);
+      Deformer deformer(result.mesh, state);
+      deformer.setParams(dp);
+      deformer.setData(&query);
+      deformer.setDataPoints(&points);
+      if (!deform(deformer, last, params.refine_iterations, true))
+        result.cancelled = true;
     }
   }
   result.iterations = total;

@@ -352,12 +352,43 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
     return true;
   });
   EXPECT_VALID(r.mesh);
-  EXPECT_EQ(r.mesh.numVertices(), 720u); // 180 -> 720
+  EXPECT_GE(r.mesh.numVertices(), 720u); // 180 -> 720 uniformly, then adaptive refinement
+  EXPECT_LE(r.mesh.numVertices(), 800u); // never above max_vertices
+  EXPECT_TRUE(r.mesh.isClosed());
   EXPECT_EQ(calls, r.iterations);
   double mean = 0.0;
   for (VertexId v : r.mesh.vertices())
     mean += ellipsoidDistance(r.mesh.position(v), a, b, c);
   EXPECT_LT(mean / r.mesh.numVertices(), 0.01 * c);
+}
+
+TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
+{
+  // A sphere with a narrow bump: refinement must spend its budget near the bump.
+  std::vector<Vec3> pts = ellipsoidPoints(8000, 1.0, 1.0, 1.0, 14);
+  for (Vec3& p : pts) {
+    const double w = std::exp(-(squaredNorm(p - Vec3{0, 0, 1})) / 0.02);
+    p = p * (1.0 + 0.3 * w);
+  }
+  BruteForceClosestPoint data(pts);
+  ReconstructionParams p;
+  p.initial_vertices = 180;
+  p.max_vertices = 1500;
+  p.iterations = 120;
+  p.refine = 0.005;
+  const ReconstructionResult r = reconstructSurface(pts, data, p);
+  EXPECT_VALID(r.mesh);
+  EXPECT_GT(r.refinement_passes, 0);
+  EXPECT_GT(r.mesh.numVertices(), 720u);
+  EXPECT_LE(r.mesh.numVertices(), 1500u);
+  // Vertex density (per unit of sphere area) near the bump vs. the opposite pole.
+  int near_bump = 0, far_side = 0;
+  for (VertexId v : r.mesh.vertices()) {
+    const Vec3 u = normalized(r.mesh.position(v));
+    near_bump += u.z > 0.9;
+    far_side += u.z < -0.9;
+  }
+  EXPECT_GT(near_bump, 1.3 * far_side) << "near " << near_bump << " far " << far_side;
 }
 
 TEST(Reconstruction, CancelAndBadInput)
@@ -382,6 +413,12 @@ TEST(Reconstruction, CancelAndBadInput)
   EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
   bad = p;
   bad.distance = 0.0;
+  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad = p;
+  bad.gamma = -0.1;
+  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad = p;
+  bad.refine = std::nan("");
   EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
   bad = p;
   bad.min_rigidity = 9;

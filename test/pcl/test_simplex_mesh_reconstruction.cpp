@@ -62,7 +62,8 @@ TEST(SimplexMeshReconstruction, ReconstructsAClosedSphere)
   s.reconstruct(mesh);
   ASSERT_FALSE(mesh.polygons.empty());
   const auto& sm = s.getSimplexMesh();
-  EXPECT_EQ(sm.numVertices(), 720u);
+  EXPECT_GE(sm.numVertices(), 720u); // 180 -> 720 uniformly, then adaptive refinement
+  EXPECT_LE(sm.numVertices(), 800u);
   // The base class copies the input into output.cloud; the adapter must overwrite it with the
   // mesh's own vertices (simplex vertices + one point per face for the triangle fans).
   const auto v = verticesOf(mesh);

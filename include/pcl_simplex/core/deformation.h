@@ -89,6 +89,10 @@ struct DeformationState
   std::vector<double> reference_phi;                ///< phi0 for ShapeMemory, default 0
   /** \brief Reset for mesh: previous = current positions (zero velocity), default gains and metrics. */
   void reset(const SimplexMesh& mesh);
+  /** \brief After a topology change: resize to the mesh's capacity and give the listed (new or
+    *  moved) vertices the defaults of reset(); every vertex loses its velocity (previous = current).
+    *  Adapted reference metrics of the other vertices are kept. */
+  void refresh(const SimplexMesh& mesh, const std::vector<VertexId>& changed);
   /** \brief Set reference_phi from the current shape of mesh (for ShapeMemory). */
   void captureReferenceShape(const SimplexMesh& mesh);
 };
@@ -119,8 +123,11 @@ public:
   void setData(const ClosestPointQuery* data) { data_ = data; }
   /** \brief Data points for the reverse attraction (DeformationParams::data_attraction). Not owned. */
   void setDataPoints(const std::vector<Vec3>* points) { data_points_ = points; assigned_step_ = -1; }
-  /** \brief Call after a topology change of the mesh (refreshes neighbourhoods and buffers). */
+  /** \brief Call after a topology change of the mesh (refreshes neighbourhoods and buffers; the
+    *  state is reset when its size does not match; use DeformationState::refresh first otherwise). */
   void meshChanged();
+  /** \brief The data for the reverse attraction set with setDataPoints (or nullptr). */
+  const std::vector<Vec3>* dataPoints() const { return data_points_; }
 
   /** \brief One explicit step. \throw NumericalError when a position becomes non-finite. */
   StepReport step();

@@ -23,8 +23,9 @@ namespace pcl_simplex {
 struct ReconstructionParams
 {
   /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), >= 20. */
-  int initial_vertices = 980;
-  /** \brief Upper bound on the final vertex count: the mesh is refined while 4 V <= max_vertices. */
+  int initial_vertices = 500;
+  /** \brief Upper bound on the final vertex count: uniform levels while 4 V <= max_vertices, then
+    *  adaptive refinement up to max_vertices. */
   int max_vertices = 20000;
   /** \brief Iteration cap of each level, >= 1. */
   int iterations = 200;
@@ -46,6 +47,20 @@ struct ReconstructionParams
   double convergence = 2e-3;
   /** \brief Weight of the reverse (data-to-mesh) attraction, [0, 10]; 0 = the paper's force alone. */
   double data_attraction = 1.0;
+  /** \brief Metric-parameter adaptation gain gamma (paper §4.1: 0.03-0.25), applied in stage 2
+    *  every adapt_every iterations; 0 turns adaptation off. */
+  double gamma = 0.06;
+  /** \brief Iterations between two metric adaptations, >= 1. */
+  int adapt_every = 10;
+  /** \brief Refinement threshold as a fraction of the initial mean face area (paper §4.2); faces whose
+    *  criterion (area x curvature, distance and elongation terms) exceeds it are split after the
+    *  last uniform level, then the mesh deforms again, until no face exceeds it or max_vertices is
+    *  reached. 0 turns refinement off. */
+  double refine = 0.01;
+  /** \brief Largest number of refinement passes, >= 0. */
+  int refine_passes = 8;
+  /** \brief Iterations of deformation after each refinement pass, >= 1. */
+  int refine_iterations = 30;
   /** \brief Shape constraint of the internal force. */
   ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
   /** \brief OpenMP threads, 0 = default. */
@@ -74,6 +89,8 @@ struct ReconstructionResult
   SimplexMesh mesh;
   int iterations = 0;
   int levels = 0;
+  int refinement_passes = 0;     ///< adaptive refinement passes done
+  std::size_t refined_faces = 0; ///< faces split by adaptive refinement
   bool cancelled = false;
   double mean_distance = 0;  ///< mean vertex-to-closest-data distance (absolute units)
   double max_distance = 0;
