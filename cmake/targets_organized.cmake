@@ -62,3 +62,4 @@ if(PCL_SIMPLEX_BUILD_TESTS)
   pcl_simplex_set_warnings(test_io_organized_closest_point)
   gtest_discover_tests(test_io_organized_closest_point TEST_PREFIX "io." DISCOVERY_TIMEOUT 120)
 endif()
+

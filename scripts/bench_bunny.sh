@@ -14,30 +14,42 @@ bin=build/bin
 "$bin/pcl_simplex_merge_scans" "$DATA/data/bun.conf" "$OUT/bunny_36k.pcd" -every 10 > /dev/null
 "$bin/pcl_simplex_merge_scans" "$DATA/data/bun.conf" "$OUT/bunny_36k_normals.pcd" -every 10 -normals > /dev/null
 ref="$DATA/reconstruction/bun_zipper.ply"
+# Poisson with globally consistent normals (Open3D, as the issue's baseline), when available.
+methods="simplex poisson"
+if /usr/bin/python3 -c "import open3d" > /dev/null 2>&1 && [ -f ../shared/tools/normals.py ]; then
+  /usr/bin/python3 ../shared/tools/normals.py "$OUT/bunny_36k.pcd" "$OUT/bunny_36k_o3d_normals.pcd" > /dev/null 2>&1 && methods="$methods poisson_o3d"
+fi
 
 median() { sort -n | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
 timeit() { # timeit outfile cmd...
   local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null 2>&1; t1=$(date +%s.%N); echo "$t1 - $t0" | bc -l; }
 
 declare -A wall
-for method in simplex poisson; do
+for method in $methods; do
   times=()
   for i in $(seq "$RUNS"); do
     if [ $method = simplex ]; then
       times+=("$(timeit "$bin/pcl_simplex_reconstruct" "$OUT/bunny_36k.pcd" "$OUT/simplex.ply" -quiet)")
-    else
+    elif [ $method = poisson ]; then
       times+=("$(timeit pcl_poisson_reconstruction "$OUT/bunny_36k_normals.pcd" "$OUT/poisson.vtk" -depth 8)")
+    else
+      times+=("$(timeit pcl_poisson_reconstruction "$OUT/bunny_36k_o3d_normals.pcd" "$OUT/poisson_o3d.vtk" -depth 8)")
     fi
   done
   wall[$method]=$(printf '%s\n' "${times[@]}" | median)
 done
 "$bin/pcl_simplex_evaluate" "$OUT/simplex.ply" "$ref" -json > "$OUT/simplex.json" 2> /dev/null
 "$bin/pcl_simplex_evaluate" "$OUT/poisson.vtk" "$ref" -json > "$OUT/poisson.json" 2> /dev/null
-python3 - "$OUT" "${wall[simplex]}" "${wall[poisson]}" "$RUNS" <<'PY'
+[ -n "${wall[poisson_o3d]:-}" ] && "$bin/pcl_simplex_evaluate" "$OUT/poisson_o3d.vtk" "$ref" -json > "$OUT/poisson_o3d.json" 2> /dev/null
+python3 - "$OUT" "${wall[simplex]}" "${wall[poisson]}" "$RUNS" "${wall[poisson_o3d]:-0}" <<'PY'
 import json, sys
-out, ts, tp, runs = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+out, ts, tp, runs, to = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4], float(sys.argv[5])
 rows = []
-for name, t, f in [("pcl_simplex (defaults, no normals)", ts, "simplex.json"), ("PCL Poisson depth 8 (oriented normals)", tp, "poisson.json")]:
+cases = [("pcl_simplex (defaults, no normals)", ts, "simplex.json"),
+         ("PCL Poisson depth 8, per-scan sensor-oriented normals (pcl_simplex_merge_scans -normals)", tp, "poisson.json")]
+if to > 0:
+    cases.append(("PCL Poisson depth 8, consistently oriented normals (Open3D, shared/tools/normals.py)", to, "poisson_o3d.json"))
+for name, t, f in cases:
     j = json.load(open(f"{out}/{f}"))
     topo = j.get("topology", {})
     rows.append((name, j["chamfer_l1"], j["hd95"], j["normal_consistency"], topo.get("referenced_vertices"),
@@ -47,7 +59,7 @@ lines = ["| method | Chamfer-L1 | HD95 | normal consistency | vertices | boundar
 for r in rows:
     lines.append("| %s | %.3e | %.3e | %.4f | %s | %s | %s | %s | %s | %.2f |" % r)
 lines.append("")
-lines.append("simplex / Poisson wall-time ratio: %.2f" % (ts / tp))
+lines.append("simplex / Poisson wall-time ratio: %.2f" % (ts / tp) + ("" if to <= 0 else " (sensor normals), %.2f (Open3D normals)" % (ts / to)))
 open(f"{out}/bunny.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY

@@ -13,6 +13,20 @@ if(PCL_SIMPLEX_WITH_PCL)
 
   add_executable(pcl_simplex_reconstruct pcl_simplex_reconstruct.cpp)
   target_link_libraries(pcl_simplex_reconstruct PRIVATE pcl_simplex pcl_simplex_tool_io)
+  if(TARGET pcl_simplex_organized)
+    target_link_libraries(pcl_simplex_reconstruct PRIVATE pcl_simplex_organized)
+    target_compile_definitions(pcl_simplex_reconstruct PRIVATE PCL_SIMPLEX_HAVE_ORGANIZED)
+  endif()
   pcl_simplex_set_warnings(pcl_simplex_reconstruct)
   install(TARGETS pcl_simplex_reconstruct EXPORT pcl_simplexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  # Paper Figure 4 on the Cyberware face, and the kd-tree vs organized query inside a full fit.
+  if(TARGET pcl_simplex_organized AND TARGET pcl_simplex_eval)
+    add_executable(pcl_simplex_fit_echo pcl_simplex_fit_echo.cpp)
+    target_link_libraries(pcl_simplex_fit_echo PRIVATE pcl_simplex_organized pcl_simplex_io pcl_simplex pcl_simplex_eval
+                          pcl_simplex_tool_io)
+    target_compile_definitions(pcl_simplex_fit_echo PRIVATE
+      PCL_SIMPLEX_DEFAULT_ECHO="${PCL_SIMPLEX_SHARED_DATA_DIR}/cyberware_fran/fran_cut")
+    pcl_simplex_set_warnings(pcl_simplex_fit_echo)
+  endif()
 endif()

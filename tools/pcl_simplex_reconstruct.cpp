@@ -11,6 +11,11 @@
 #include <pcl/conversions.h>
 #include <pcl/point_types.h>
 
+#ifdef PCL_SIMPLEX_HAVE_ORGANIZED
+#include <pcl_simplex/flann_closest_point.h>
+#include <pcl_simplex/io/organized_query_factory.h>
+#endif
+
 #include <chrono>
 #include <cstdio>
 
@@ -26,9 +31,9 @@ printHelp(const char* name)
   print_info("  Fits a closed 2-simplex mesh to the points (Delingette 1994). Normals are not needed.\n");
   print_info("  where options are:\n");
   print_info("    -vertices N          : vertices of the initial sphere (default: %d)\n", d.initial_vertices);
-  print_info("    -max_vertices N      : upper bound on the output vertices; refine while 4V <= N (default: %d)\n",
+  print_info("    -max_vertices N      : upper bound on the output vertices: uniform 4x levels, then adaptive refinement (default: %d)\n",
              d.max_vertices);
-  print_info("    -iterations N        : iteration cap per refinement level (default: %d)\n", d.iterations);
+  print_info("    -iterations N        : iteration cap of each deformation run (default: %d)\n", d.iterations);
   print_info("    -alpha A             : internal-force gain in (0,1] (default: %g)\n", d.alpha);
   print_info("    -beta B              : external-force gain in [0,1] (default: %g)\n", d.beta);
   print_info("    -damping G           : damping in [0.1,1] (default: %g)\n", d.damping);
@@ -196,6 +201,27 @@ main(int argc, char** argv)
       return 1;
   }
   simplex.setInputCloud(cloud);
+#ifdef PCL_SIMPLEX_HAVE_ORGANIZED
+  // Organized input from a pinhole range camera: O(1) closest point by projection onto the image
+  // (paper §3.3), with the kd-tree as fallback for far queries. Other organized clouds (e.g. the
+  // Stanford range grids, which no pinhole model fits) keep the kd-tree.
+  if (cloud->isOrganized()) {
+    try {
+      pcl_simplex::io::PinholeFit fit;
+      auto organized = pcl_simplex::io::makePinholeClosestPoint(*cloud, {}, &fit);
+      if (organized) {
+        organized->setFallback(std::make_shared<pcl_simplex::FlannClosestPoint>(organized->validPoints()));
+        print_info("  organized %u x %u cloud: pinhole projection fits, O(1) closest point\n", cloud->width,
+                   cloud->height);
+        simplex.setClosestPointQuery(std::move(organized));
+      }
+      else
+        print_info("  organized cloud, no pinhole fit: kd-tree closest point\n");
+    } catch (const std::exception& e) {
+      print_warn("  organized closest point unavailable (%s): kd-tree\n", e.what());
+    }
+  }
+#endif
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   bool drew = false;
