@@ -126,6 +126,8 @@ protected:
   std::string getClassName() const override { return "SimplexMeshReconstruction"; }
   /** \brief Fits the mesh; on failure prints PCL_ERROR and returns false. */
   bool fit();
+  /** \brief Input guards, initCompute, fit, deinitCompute. */
+  bool guardedFit();
   void performReconstruction(pcl::PolygonMesh& output) override;
   void performReconstruction(pcl::PointCloud<PointInT>& points, std::vector<pcl::Vertices>& polygons) override;
 

@@ -97,6 +97,24 @@ SimplexMeshReconstruction<PointInT>::fit()
 }
 
 template <typename PointInT>
+bool
+SimplexMeshReconstruction<PointInT>::guardedFit()
+{
+  // PCL 1.13's base reconstruct() dereferences input_ before any check; guard it here.
+  if (!input_) {
+    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
+    return false;
+  }
+  if (!this->initCompute()) {
+    PCL_ERROR("[pcl::%s::reconstruct] Invalid input cloud or indices.\n", getClassName().c_str());
+    return false;
+  }
+  const bool ok = fit();
+  this->deinitCompute();
+  return ok;
+}
+
+template <typename PointInT>
 void
 SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PolygonMesh& output)
 {
@@ -104,21 +122,8 @@ SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PolygonMesh& output)
   output.cloud = pcl::PCLPointCloud2();
   if (input_)
     output.header = input_->header;
-  // PCL 1.13's base reconstruct() dereferences input_ before any check; guard it here.
-  if (!input_) {
-    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
-    return;
-  }
-  if (!this->initCompute()) {
-    PCL_ERROR("[pcl::%s::reconstruct] Invalid input cloud or indices.\n", getClassName().c_str());
-    return;
-  }
-  if (!fit()) {
-    this->deinitCompute();
-    return;
-  }
-  performReconstruction(output);
-  this->deinitCompute();
+  if (guardedFit())
+    performReconstruction(output);
 }
 
 template <typename PointInT>
@@ -129,21 +134,8 @@ SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PointCloud<PointInT>& poin
   polygons.clear();
   if (input_)
     points.header = input_->header;
-  // PCL 1.13's base reconstruct() dereferences input_ before any check; guard it here.
-  if (!input_) {
-    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
-    return;
-  }
-  if (!this->initCompute()) {
-    PCL_ERROR("[pcl::%s::reconstruct] Invalid input cloud or indices.\n", getClassName().c_str());
-    return;
-  }
-  if (!fit()) {
-    this->deinitCompute();
-    return;
-  }
-  performReconstruction(points, polygons);
-  this->deinitCompute();
+  if (guardedFit())
+    performReconstruction(points, polygons);
 }
 
 template <typename PointInT>
