@@ -20,6 +20,11 @@ if(PCL_SIMPLEX_WITH_PCL)
   pcl_simplex_set_warnings(pcl_simplex_reconstruct)
   install(TARGETS pcl_simplex_reconstruct EXPORT pcl_simplexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+  # Paper Figure 2: metric adaptation on a cube.
+  add_executable(pcl_simplex_figure2_cube pcl_simplex_figure2_cube.cpp)
+  target_link_libraries(pcl_simplex_figure2_cube PRIVATE pcl_simplex pcl_simplex_tool_io)
+  pcl_simplex_set_warnings(pcl_simplex_figure2_cube)
+
   # Paper Figure 4 on the Cyberware face, and the kd-tree vs organized query inside a full fit.
   if(TARGET pcl_simplex_organized AND TARGET pcl_simplex_eval)
     add_executable(pcl_simplex_fit_echo pcl_simplex_fit_echo.cpp)
