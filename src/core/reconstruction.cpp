@@ -182,8 +182,14 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   initial_area /= std::max<std::size_t>(1, result.mesh.numSurfaceFaces());
 
   // One deformation run of at most max_iterations; returns false when cancelled.
+  // A run converges when the mean displacement stays below convergence x edge length for 5
+  // steps, or when the mean vertex-to-data distance changed by less than kResidualTolerance
+  // (relative) over the last kResidualWindow steps.
+  constexpr int kResidualWindow = 10;
+  constexpr double kResidualTolerance = 2e-3;
   auto deform = [&](Deformer& deformer, const Run& run, int max_iterations, bool adaptive) {
     int calm = 0;
+    double residuals[kResidualWindow] = {};
     for (int it = 0; it < max_iterations; ++it) {
       if (adaptive && params.gamma > 0.0 && it > 0 && it % params.adapt_every == 0)
         adaptReferenceMetrics(result.mesh, deformer.geometry(), state.reference_eps, params.gamma);
@@ -206,6 +212,11 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
           return false;
       }
       if (calm >= 5 && it >= 10)
+        break;
+      const double before = residuals[it % kResidualWindow];
+      residuals[it % kResidualWindow] = r.mean_data_distance;
+      if (it >= 2 * kResidualWindow && r.data_found > 0 &&
+          std::abs(r.mean_data_distance - before) <= kResidualTolerance * r.mean_data_distance)
         break;
     }
     return true;

@@ -5,8 +5,9 @@
  * Schedule (Delingette 1994, §5): level 0 deforms a coarse initial mesh with a high rigidity and a
  * large attraction distance D, for a smooth, stable approach. Every following level refines the
  * mesh (uniform 1-to-4 through the dual triangulation), lowers the rigidity toward its minimum and
- * shrinks D toward its final value. A level ends when the mean displacement stays below
- * convergence x mean edge length, or at the iteration cap.
+ * shrinks D toward its final value. A run ends when the mean displacement stays below
+ * convergence x mean edge length, when the mean vertex-to-data distance has changed by less than
+ * 0.2 % over 10 iterations, or at the iteration cap.
  */
 #pragma once
 
