@@ -1,0 +1,23 @@
+# Comparison tool pcl_simplex_compare (simplex vs PCL's Poisson, GP3, marching cubes Hoppe) and its
+# end-to-end test. Included at the end of tools/CMakeLists.txt, where every needed target exists.
+# Only the precompiled PCL instantiations (PointNormal) are used: no pcl/surface/impl headers.
+get_filename_component(_cmp_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+
+if(TARGET pcl_simplex AND TARGET pcl_simplex_eval AND TARGET pcl_simplex_eval_io AND TARGET pcl_simplex_tool_io)
+  add_executable(pcl_simplex_compare ${_cmp_root}/tools/pcl_simplex_compare.cpp)
+  target_link_libraries(pcl_simplex_compare PRIVATE pcl_simplex pcl_simplex_eval_io pcl_simplex_eval
+                        pcl_simplex_tool_io pcl_surface pcl_features pcl_search pcl_kdtree pcl_io pcl_common)
+  pcl_simplex_set_warnings(pcl_simplex_compare)
+  install(TARGETS pcl_simplex_compare EXPORT pcl_simplexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  if(PCL_SIMPLEX_BUILD_TESTS)
+    add_executable(test_compare_tool ${_cmp_root}/test/tools/test_compare_tool.cpp)
+    target_link_libraries(test_compare_tool PRIVATE GTest::gtest_main)
+    target_compile_definitions(test_compare_tool PRIVATE
+      PCL_SIMPLEX_COMPARE_TOOL="$<TARGET_FILE:pcl_simplex_compare>")
+    add_dependencies(test_compare_tool pcl_simplex_compare)
+    pcl_simplex_set_warnings(test_compare_tool)
+    gtest_discover_tests(test_compare_tool TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120
+                         PROPERTIES TIMEOUT 600)
+  endif()
+endif()

@@ -1,0 +1,818 @@
+/** \file pcl_simplex_compare.cpp
+ *  \brief Run the simplex-mesh reconstruction and PCL's classic reconstructions (Poisson, greedy
+ *         projection, marching cubes Hoppe) on the same input and tabulate quality, time and
+ *         peak memory; pcl_tools style.
+ *
+ * Each method runs in a forked child process: the child reconstructs, writes DIR/<method>.ply
+ * atomically, reports its wall time through a pipe and exits; the parent reads the child's peak
+ * resident set (ru_maxrss from wait4()), so the memory of each method is measured separately
+ * (it includes the parent's resident pages at fork time, reported as the "baseline"). A method
+ * that throws, crashes or returns an empty mesh is reported as failed; the tool continues.
+ * All evaluation (OpenMP) happens in the parent after the last child, so no child is forked
+ * from a process with a running OpenMP pool.
+ *
+ * Normals for the peers (Poisson, GP3, MC): the input's own normal_x/normal_y/normal_z when
+ * present, else pcl::NormalEstimationOMP (k = 20) oriented by a heuristic: toward the sensor
+ * origin of a .pcd input when it is not (0, 0, 0), else each normal is flipped to point away
+ * from the centroid of the cloud. The centroid rule is only right for roughly star-shaped
+ * objects (it is weaker than a minimum-spanning-tree propagation). The simplex method gets the
+ * x, y, z only. Normal estimation and spacing are done inside each peer's child, so they are
+ * included in that peer's time and memory.
+ */
+#include "tool_io.h"
+
+#include <pcl_simplex/eval/evaluate.h>
+#include <pcl_simplex/eval/mesh_loading.h>
+#include <pcl_simplex/eval/report.h>
+#include <pcl_simplex/simplex_mesh_reconstruction.h>
+
+#include <pcl/common/common.h>
+#include <pcl/common/io.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/gp3.h>
+#include <pcl/surface/marching_cubes_hoppe.h>
+#include <pcl/surface/poisson.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+using namespace pcl::console;
+namespace ev = pcl_simplex::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* const kAllMethods[] = {"simplex", "poisson", "gp3", "mc"};
+const char* const kDefaultMethods = "simplex,poisson,gp3";
+const char* const kDefaultOut = "out/compare";
+constexpr int kDefaultDepth = 8;
+constexpr long kDefaultSamples = 200000;
+constexpr int kNormalK = 20;
+constexpr double kGp3Mu = 2.5;
+constexpr int kMcResolution = 100;
+
+void
+printHelp(const char* name)
+{
+  print_error("Syntax is: %s input.{pcd,ply} <options>\n", name);
+  print_info("  Reconstructs the input with several methods and compares them (results.md, results.csv,\n"
+             "  <method>.ply in the output folder).\n");
+  print_info("  where options are:\n");
+  print_info("    -reference ref.ply : reference mesh; without it the distance input points -> mesh is reported\n");
+  print_info("    -out DIR           : output folder (default: %s)\n", kDefaultOut);
+  print_info("    -methods LIST      : comma-separated subset of simplex,poisson,gp3,mc (default: %s)\n",
+             kDefaultMethods);
+  print_info("    -depth D           : Poisson octree depth, 1..16 (default: %d)\n", kDefaultDepth);
+  print_info("    -samples N         : surface samples per mesh for the metrics (default: %ld)\n", kDefaultSamples);
+  print_info("    -threads T         : threads for every method and the metrics, 0 = all cores (default: 0)\n");
+  print_info("  Peers get the input's normals if it has normal_x/y/z, else NormalEstimationOMP (k = %d)\n"
+             "  oriented toward the .pcd sensor origin when it is not (0,0,0), else away from the centroid.\n",
+             kNormalK);
+  print_info("  GP3: radius = %.1f x mean NN spacing, mu = %.1f, max NN 100, angles as in PCL's tutorial.\n",
+             kGp3Mu, kGp3Mu);
+  print_info("  MC: MarchingCubesHoppe, grid %d^3, iso 0, 5%% grid extension, voxels farther than 2 cell\n"
+             "      diagonals from the data ignored; near-duplicate output vertices welded.\n",
+             kMcResolution);
+}
+
+const char* const kValueOptions[] = {"-reference", "-out", "-methods", "-depth", "-samples", "-threads"};
+
+bool
+isValueOption(const std::string& a)
+{
+  for (const char* k : kValueOptions)
+    if (a == k)
+      return true;
+  return false;
+}
+
+/** Strict integer option: present without a readable integer value is an error. */
+bool
+parseInt(int argc, char** argv, const char* opt, long& value)
+{
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) != opt)
+      continue;
+    if (i + 1 >= argc) {
+      print_error("Option %s needs a value\n", opt);
+      return false;
+    }
+    const std::string text = argv[i + 1];
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || end == text.c_str() || *end != '\0' || errno != 0) {
+      print_error("Option %s: cannot read '%s' as an integer\n", opt, text.c_str());
+      return false;
+    }
+    value = v;
+  }
+  return true;
+}
+
+bool
+parseString(int argc, char** argv, const char* opt, std::string& value)
+{
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) != opt)
+      continue;
+    if (i + 1 >= argc) {
+      print_error("Option %s needs a value\n", opt);
+      return false;
+    }
+    value = argv[i + 1];
+  }
+  return true;
+}
+
+bool
+hasField(const pcl::PCLPointCloud2& blob, const char* name)
+{
+  for (const auto& f : blob.fields)
+    if (f.name == name)
+      return true;
+  return false;
+}
+
+double
+now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/** Everything a child needs (set up before the first fork). */
+struct Setup
+{
+  pcl::PCLPointCloud2 blob;
+  bool has_normals = false;
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+  int depth = kDefaultDepth;
+  int threads = 0;
+  std::string out_dir;
+};
+
+/** Message child -> parent. */
+struct ChildReport
+{
+  double seconds = 0.0;
+  char note[240] = {0};
+};
+
+void
+setNote(ChildReport& r, const std::string& s)
+{
+  std::snprintf(r.note, sizeof(r.note), "%s", s.c_str());
+}
+
+/** Mean distance to the nearest other point, queried for a subsample of at most 2000 points
+ * against a kd-tree on the whole cloud. */
+double
+meanSpacing(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud)
+{
+  pcl::search::KdTree<pcl::PointNormal> tree;
+  tree.setInputCloud(cloud);
+  const std::size_t n = cloud->size();
+  const std::size_t step = std::max<std::size_t>(1, n / 2000);
+  std::vector<int> idx(2);
+  std::vector<float> d2(2);
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; i += step) {
+    if (tree.nearestKSearch((*cloud)[i], 2, idx, d2) < 2)
+      continue;
+    sum += std::sqrt(static_cast<double>(d2[1]));
+    ++count;
+  }
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
+/** Finite points with finite (given or estimated + oriented) normals. */
+pcl::PointCloud<pcl::PointNormal>::Ptr
+peerCloud(const Setup& s, std::string& note)
+{
+  pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
+  if (s.has_normals) {
+    pcl::PointCloud<pcl::PointNormal> all;
+    pcl::fromPCLPointCloud2(s.blob, all);
+    for (const auto& p : all)
+      if (pcl::isFinite(p) && std::isfinite(p.normal_x) && std::isfinite(p.normal_y) &&
+          std::isfinite(p.normal_z) && (p.normal_x != 0.f || p.normal_y != 0.f || p.normal_z != 0.f))
+        out->push_back(p);
+    note = "input normals";
+    return out;
+  }
+  pcl::PointCloud<pcl::PointXYZ> all;
+  pcl::fromPCLPointCloud2(s.blob, all);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : all)
+    if (pcl::isFinite(p))
+      xyz->push_back(p);
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(xyz);
+  ne.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  ne.setKSearch(kNormalK);
+  ne.setNumberOfThreads(static_cast<unsigned>(s.threads));
+  const bool use_origin = s.origin.squaredNorm() > 0.f;
+  if (use_origin)
+    ne.setViewPoint(s.origin.x(), s.origin.y(), s.origin.z());
+  pcl::PointCloud<pcl::Normal> normals;
+  ne.compute(normals);
+  Eigen::Vector4f c = Eigen::Vector4f::Zero();
+  for (const auto& p : *xyz)
+    c += Eigen::Vector4f(p.x, p.y, p.z, 1.f);
+  if (c.w() > 0.f)
+    c /= c.w();
+  for (std::size_t i = 0; i < xyz->size(); ++i) {
+    pcl::Normal n = normals[i];
+    if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z))
+      continue;
+    const pcl::PointXYZ& p = (*xyz)[i];
+    if (!use_origin &&
+        (p.x - c.x()) * n.normal_x + (p.y - c.y()) * n.normal_y + (p.z - c.z()) * n.normal_z < 0.f) {
+      n.normal_x = -n.normal_x;
+      n.normal_y = -n.normal_y;
+      n.normal_z = -n.normal_z;
+    }
+    pcl::PointNormal q;
+    q.x = p.x;
+    q.y = p.y;
+    q.z = p.z;
+    q.normal_x = n.normal_x;
+    q.normal_y = n.normal_y;
+    q.normal_z = n.normal_z;
+    q.curvature = n.curvature;
+    out->push_back(q);
+  }
+  note = use_origin ? "estimated normals, toward sensor origin" : "estimated normals, away from centroid";
+  return out;
+}
+
+/** Marching cubes writes one vertex per triangle corner, and neighbouring cubes interpolate a shared
+ * edge in opposite directions, so copies differ in the last bits: merge vertices closer than tol
+ * (kd-tree radius search), drop the triangles that collapse. \return vertices removed. */
+std::size_t
+weldNearDuplicates(pcl::PolygonMesh& mesh, float tol)
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::fromPCLPointCloud2(mesh.cloud, *pts);
+  if (pts->empty())
+    return 0;
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(pts);
+  std::vector<int> map(pts->size(), -1);
+  pcl::PointCloud<pcl::PointXYZ> kept;
+  pcl::Indices idx;
+  std::vector<float> d2;
+  for (std::size_t i = 0; i < pts->size(); ++i) {
+    if (map[i] >= 0)
+      continue;
+    const int id = static_cast<int>(kept.size());
+    kept.push_back((*pts)[i]);
+    map[i] = id;
+    if (!pcl::isFinite((*pts)[i]))
+      continue;
+    tree.radiusSearch((*pts)[i], tol, idx, d2);
+    for (const auto j : idx)
+      if (map[j] < 0)
+        map[j] = id;
+  }
+  std::vector<pcl::Vertices> polygons;
+  polygons.reserve(mesh.polygons.size());
+  for (const auto& poly : mesh.polygons) {
+    pcl::Vertices v;
+    for (const auto k : poly.vertices) {
+      const auto m = static_cast<std::uint32_t>(map[k]);
+      if (std::find(v.vertices.begin(), v.vertices.end(), m) == v.vertices.end())
+        v.vertices.push_back(m);
+    }
+    if (v.vertices.size() >= 3)
+      polygons.push_back(v);
+  }
+  mesh.polygons.swap(polygons);
+  pcl::toPCLPointCloud2(kept, mesh.cloud);
+  return pts->size() - kept.size();
+}
+
+/** Resident set size now, in MB (from /proc/self/statm), or NaN. */
+double
+currentRssMb()
+{
+  std::ifstream f("/proc/self/statm");
+  long pages_total = 0, pages_resident = 0;
+  if (!(f >> pages_total >> pages_resident))
+    return std::nan("");
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+/** Runs in the child. Returns the exit code (0 ok, 2 empty mesh, 3 write failed, 4 exception). */
+int
+runMethod(const std::string& method, const Setup& s, ChildReport& report)
+{
+  const double t0 = now();
+  pcl::PolygonMesh mesh;
+  std::string note;
+  try {
+    if (method == "simplex") {
+      pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+      pcl::fromPCLPointCloud2(s.blob, *cloud);
+      pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
+      simplex.setNumberOfThreads(s.threads);
+      simplex.setInputCloud(cloud);
+      simplex.reconstruct(mesh);
+      note = "xyz only, default parameters";
+    }
+    else {
+      pcl::PointCloud<pcl::PointNormal>::Ptr cloud = peerCloud(s, note);
+      if (cloud->size() < 3) {
+        setNote(report, "fewer than 3 points with a normal");
+        report.seconds = now() - t0;
+        return 2;
+      }
+      if (method == "poisson") {
+        pcl::Poisson<pcl::PointNormal> poisson;
+        poisson.setDepth(s.depth);
+        poisson.setThreads(s.threads > 0 ? s.threads
+                                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+        poisson.setInputCloud(cloud);
+        poisson.reconstruct(mesh);
+        note += ", depth " + std::to_string(s.depth);
+      }
+      else if (method == "gp3") {
+        const double spacing = meanSpacing(cloud);
+        pcl::search::KdTree<pcl::PointNormal>::Ptr tree(new pcl::search::KdTree<pcl::PointNormal>);
+        tree->setInputCloud(cloud);
+        pcl::GreedyProjectionTriangulation<pcl::PointNormal> gp3;
+        gp3.setSearchRadius(kGp3Mu * spacing);
+        gp3.setMu(kGp3Mu);
+        gp3.setMaximumNearestNeighbors(100);
+        gp3.setMaximumSurfaceAngle(M_PI / 4);
+        gp3.setMinimumAngle(M_PI / 18);
+        gp3.setMaximumAngle(2 * M_PI / 3);
+        gp3.setNormalConsistency(false);
+        gp3.setInputCloud(cloud);
+        gp3.setSearchMethod(tree);
+        gp3.reconstruct(mesh);
+        char buf[96];
+        std::snprintf(buf, sizeof(buf), ", radius %.4g (spacing %.4g)", kGp3Mu * spacing, spacing);
+        note += buf;
+      }
+      else { // mc
+        Eigen::Vector4f mn, mx;
+        pcl::getMinMax3D(*cloud, mn, mx);
+        const float cell = (mx - mn).head<3>().maxCoeff() / static_cast<float>(kMcResolution);
+        pcl::MarchingCubesHoppe<pcl::PointNormal> mc;
+        mc.setIsoLevel(0.0f);
+        mc.setGridResolution(kMcResolution, kMcResolution, kMcResolution);
+        mc.setPercentageExtendGrid(0.05f);
+        // PCL 1.13 compares the *squared* nearest-point distance with dist_ignore: pass the square.
+        const float ignore = 2.0f * std::sqrt(3.0f) * cell;
+        mc.setDistanceIgnore(ignore * ignore);
+        pcl::search::KdTree<pcl::PointNormal>::Ptr tree(new pcl::search::KdTree<pcl::PointNormal>);
+        tree->setInputCloud(cloud);
+        mc.setSearchMethod(tree);
+        mc.setInputCloud(cloud);
+        mc.reconstruct(mesh);
+        const std::size_t merged = weldNearDuplicates(mesh, 1e-4f * cell);
+        note += ", grid 100^3, " + std::to_string(merged) + " near-duplicate vertices welded";
+      }
+    }
+  } catch (const std::exception& e) {
+    report.seconds = now() - t0;
+    setNote(report, std::string("exception: ") + e.what());
+    return 4;
+  } catch (...) {
+    report.seconds = now() - t0;
+    setNote(report, "unknown exception");
+    return 4;
+  }
+  report.seconds = now() - t0;
+  if (mesh.polygons.empty() || mesh.cloud.width * mesh.cloud.height == 0) {
+    setNote(report, note + "; empty mesh");
+    return 2;
+  }
+  setNote(report, note);
+  if (!pcl_simplex::tools::saveMeshAtomically(s.out_dir + "/" + method + ".ply", mesh))
+    return 3;
+  return 0;
+}
+
+struct Result
+{
+  std::string method;
+  bool ok = false;
+  std::string status;
+  std::string note;
+  double seconds = 0.0;
+  double peak_mb = 0.0;
+  bool evaluated = false;
+  ev::EvaluationReport report; // with reference
+  ev::CloudDistance cloud;     // without reference
+  ev::TopologyReport topology;
+};
+
+void
+forkAndRun(const std::string& method, const Setup& s, Result& r)
+{
+  r.method = method;
+  int fds[2];
+  if (pipe(fds) != 0) {
+    r.status = "failed: pipe()";
+    return;
+  }
+  std::fflush(nullptr);
+  const double t0 = now();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    r.status = "failed: fork()";
+    return;
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    ChildReport report;
+    const int code = runMethod(method, s, report);
+    ssize_t w = write(fds[1], &report, sizeof(report));
+    (void)w;
+    close(fds[1]);
+    std::fflush(nullptr);
+    _exit(code);
+  }
+  close(fds[1]);
+  int status = 0;
+  struct rusage usage;
+  std::memset(&usage, 0, sizeof(usage));
+  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  }
+  const double wall = now() - t0;
+  ChildReport report;
+  const ssize_t got = read(fds[0], &report, sizeof(report));
+  close(fds[0]);
+  r.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0; // kB on Linux
+  const bool have_report = got == static_cast<ssize_t>(sizeof(report));
+  r.seconds = have_report ? report.seconds : wall;
+  if (have_report) {
+    report.note[sizeof(report.note) - 1] = '\0';
+    r.note = report.note;
+  }
+  if (WIFSIGNALED(status)) {
+    r.status = std::string("failed: signal ") + std::to_string(WTERMSIG(status)) + " (" +
+               strsignal(WTERMSIG(status)) + ")";
+    return;
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  switch (code) {
+  case 0:
+    r.ok = true;
+    r.status = "ok";
+    break;
+  case 2:
+    r.status = "failed: empty mesh";
+    break;
+  case 3:
+    r.status = "failed: cannot write mesh";
+    break;
+  case 4:
+    r.status = "failed: " + r.note;
+    break;
+  default:
+    r.status = "failed: exit code " + std::to_string(code);
+  }
+}
+
+std::string
+fmt(double v, const char* f = "%.6g")
+{
+  if (!std::isfinite(v))
+    return "";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), f, v);
+  return buf;
+}
+
+bool
+writeAtomically(const std::string& path, const std::string& text)
+{
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f)
+      return false;
+    f << text;
+    if (!f.flush())
+      return false;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  return !ec;
+}
+
+/** Cells of one row, in column order (empty strings for a failed method). */
+std::vector<std::string>
+rowCells(const Result& r, bool with_reference)
+{
+  std::vector<std::string> c;
+  c.push_back(r.method);
+  c.push_back(r.status);
+  const bool e = r.ok && r.evaluated;
+  const ev::TopologyReport& t = r.topology;
+  c.push_back(e ? std::to_string(t.referenced_vertices) : "");
+  c.push_back(e ? std::to_string(t.faces) : "");
+  if (with_reference) {
+    const bool v = e && r.report.distances.valid;
+    c.push_back(v ? fmt(r.report.distances.chamfer_l1) : "");
+    c.push_back(v ? fmt(r.report.distances.hd95) : "");
+    c.push_back(v ? fmt(r.report.distances.normal_consistency, "%.4f") : "");
+  }
+  else {
+    const bool v = e && r.cloud.valid;
+    c.push_back(v ? fmt(r.cloud.distance.mean) : "");
+    c.push_back(v ? fmt(r.cloud.distance.p95) : "");
+    c.push_back("");
+  }
+  c.push_back(e ? (t.watertight ? "yes" : "no") : "");
+  c.push_back(e ? std::to_string(t.boundary_edges) : "");
+  c.push_back(e ? std::to_string(t.non_manifold_edges) : "");
+  c.push_back(e ? std::to_string(t.components) : "");
+  c.push_back(e && t.self_intersections_computed ? std::to_string(t.self_intersections.pairs) : "");
+  c.push_back(fmt(r.seconds, "%.2f"));
+  c.push_back(fmt(r.peak_mb, "%.1f"));
+  return c;
+}
+
+std::string
+csvQuote(const std::string& s)
+{
+  if (s.find_first_of(",\"\n") == std::string::npos)
+    return s;
+  std::string q = "\"";
+  for (char ch : s)
+    q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  if (find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
+    printHelp(argv[0]);
+    return 0;
+  }
+  print_info("Compare surface reconstructions. For more information, use: %s -h\n", argv[0]);
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (isValueOption(a)) {
+      ++i;
+      continue;
+    }
+    if (!a.empty() && a[0] == '-') {
+      print_error("Unknown option %s (see -h)\n", a.c_str());
+      return 1;
+    }
+    positional.push_back(a);
+  }
+  if (positional.size() != 1) {
+    print_error("Expected one input file, got %zu file arguments (see -h)\n", positional.size());
+    return 1;
+  }
+  const std::string input = positional[0];
+  std::string reference_path, out_dir = kDefaultOut, methods_text = kDefaultMethods;
+  long depth = kDefaultDepth, samples = kDefaultSamples, threads = 0;
+  if (!parseString(argc, argv, "-reference", reference_path) || !parseString(argc, argv, "-out", out_dir) ||
+      !parseString(argc, argv, "-methods", methods_text) || !parseInt(argc, argv, "-depth", depth) ||
+      !parseInt(argc, argv, "-samples", samples) || !parseInt(argc, argv, "-threads", threads))
+    return 1;
+  if (depth < 1 || depth > 16) {
+    print_error("Invalid -depth %ld, expected 1 to 16\n", depth);
+    return 1;
+  }
+  if (samples < 1) {
+    print_error("Invalid -samples %ld, expected a positive integer\n", samples);
+    return 1;
+  }
+  if (threads < 0 || threads > 1024) {
+    print_error("Invalid -threads %ld, expected 0 to 1024\n", threads);
+    return 1;
+  }
+  std::vector<std::string> methods;
+  {
+    std::stringstream ss(methods_text);
+    std::string m;
+    while (std::getline(ss, m, ',')) {
+      if (m.empty())
+        continue;
+      bool known = false;
+      for (const char* k : kAllMethods)
+        known = known || m == k;
+      if (!known) {
+        print_error("Unknown method '%s' in -methods (expected simplex, poisson, gp3, mc)\n", m.c_str());
+        return 1;
+      }
+      if (std::find(methods.begin(), methods.end(), m) == methods.end())
+        methods.push_back(m);
+    }
+  }
+  if (methods.empty()) {
+    print_error("-methods lists no method\n");
+    return 1;
+  }
+
+  Setup s;
+  s.depth = static_cast<int>(depth);
+  s.threads = static_cast<int>(threads);
+  s.out_dir = out_dir;
+  print_highlight("Loading ");
+  print_value("%s\n", input.c_str());
+  if (!pcl_simplex::tools::loadCloud(input, s.blob))
+    return 1;
+  if (!hasField(s.blob, "x") || !hasField(s.blob, "y") || !hasField(s.blob, "z")) {
+    print_error("Input %s has no x, y, z fields\n", input.c_str());
+    return 1;
+  }
+  if (s.blob.width * s.blob.height == 0) {
+    print_error("Input %s holds no point\n", input.c_str());
+    return 1;
+  }
+  s.has_normals = hasField(s.blob, "normal_x") && hasField(s.blob, "normal_y") && hasField(s.blob, "normal_z");
+  if (pcl_simplex::tools::extension(input) == ".pcd") {
+    pcl::PCLPointCloud2 header;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0, type = 0;
+    unsigned int offset = 0;
+    if (pcl::PCDReader().readHeader(input, header, origin, orientation, version, type, offset) == 0)
+      s.origin = origin.head<3>();
+  }
+  print_info("  %u points, %s\n", s.blob.width * s.blob.height,
+             s.has_normals ? "with normals" : "no normals (peers estimate them)");
+
+  ev::Mesh reference;
+  const bool with_reference = !reference_path.empty();
+  if (with_reference) {
+    std::string error;
+    if (!ev::loadMesh(reference_path, reference, &error)) {
+      print_error("Cannot load the reference %s: %s\n", reference_path.c_str(), error.c_str());
+      return 1;
+    }
+  }
+  std::vector<ev::Point3> input_points;
+  if (!with_reference) {
+    std::string error;
+    if (!ev::pointsFromCloud(s.blob, input_points, &error)) {
+      print_error("Cannot read the input points: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir)) {
+    print_error("Cannot create the output folder %s\n", out_dir.c_str());
+    return 1;
+  }
+
+  double baseline_mb = 0.0; // largest resident set of the parent at a fork
+
+  std::vector<Result> results(methods.size());
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    print_highlight("Running ");
+    print_value("%s\n", methods[i].c_str());
+    const std::string mesh_path = out_dir + "/" + methods[i] + ".ply";
+    fs::remove(mesh_path, ec); // never report a stale mesh
+    baseline_mb = std::max(baseline_mb, currentRssMb());
+    forkAndRun(methods[i], s, results[i]);
+    print_info("  %s, %.2f s, peak %.1f MB%s%s\n", results[i].status.c_str(), results[i].seconds,
+               results[i].peak_mb, results[i].note.empty() ? "" : " - ", results[i].note.c_str());
+  }
+
+  ev::EvaluationOptions options;
+  options.samples = static_cast<std::size_t>(samples);
+  options.threads = s.threads;
+  ev::TopologyOptions topology_options;
+  topology_options.threads = s.threads;
+  for (Result& r : results) {
+    if (!r.ok)
+      continue;
+    const std::string mesh_path = out_dir + "/" + r.method + ".ply";
+    ev::Mesh mesh;
+    std::string error;
+    if (!ev::loadMesh(mesh_path, mesh, &error)) {
+      r.ok = false;
+      r.status = "failed: cannot read back mesh (" + error + ")";
+      continue;
+    }
+    print_highlight("Evaluating ");
+    print_value("%s\n", r.method.c_str());
+    if (with_reference) {
+      r.report = ev::evaluateReconstruction(mesh, reference, options, topology_options);
+      r.topology = r.report.topology;
+    }
+    else {
+      r.cloud = ev::cloudToMeshDistance(input_points, mesh, options);
+      r.topology = ev::computeTopology(mesh, topology_options);
+    }
+    r.evaluated = true;
+    ev::JsonObject json;
+    json.add("method", r.method).add("seconds", r.seconds).add("peak_mb", r.peak_mb).add("note", r.note);
+    if (with_reference)
+      json.add("evaluation", ev::toJson(r.report));
+    else
+      json.add("cloud_to_mesh", ev::toJson(r.cloud)).add("topology", ev::toJson(r.topology));
+    writeAtomically(out_dir + "/" + r.method + ".json", json.str() + "\n");
+  }
+
+  const std::vector<std::string> headers =
+    with_reference
+      ? std::vector<std::string>{"method", "status", "vertices", "faces", "Chamfer-L1", "HD95",
+                                 "normal consistency", "watertight", "boundary edges", "non-manifold edges",
+                                 "components", "self-intersecting pairs", "time s", "peak MB"}
+      : std::vector<std::string>{"method", "status", "vertices", "faces", "input-to-mesh mean",
+                                 "input-to-mesh p95", "normal consistency", "watertight", "boundary edges",
+                                 "non-manifold edges", "components", "self-intersecting pairs", "time s",
+                                 "peak MB"};
+  const std::vector<std::string> csv_headers =
+    with_reference
+      ? std::vector<std::string>{"method", "status", "vertices", "faces", "chamfer_l1", "hd95",
+                                 "normal_consistency", "watertight", "boundary_edges", "nonmanifold_edges",
+                                 "components", "self_intersecting_pairs", "time_s", "peak_mb"}
+      : std::vector<std::string>{"method", "status", "vertices", "faces", "cloud_to_mesh_mean",
+                                 "cloud_to_mesh_p95", "normal_consistency", "watertight", "boundary_edges",
+                                 "nonmanifold_edges", "components", "self_intersecting_pairs", "time_s",
+                                 "peak_mb"};
+  std::ostringstream md, csv;
+  md << "# Reconstruction comparison\n\n";
+  md << "Input: `" << input << "` (" << s.blob.width * s.blob.height << " points, "
+     << (s.has_normals ? "normals from the input" : "no normals: peers use NormalEstimationOMP k=20, oriented heuristically")
+     << ")\n\n";
+  if (with_reference)
+    md << "Reference: `" << reference_path << "`; " << samples
+       << " samples per surface; distances are fractions of the reference bounding-box diagonal.\n\n";
+  else
+    md << "No reference: distance from every input point to each mesh, as a fraction of the input's "
+          "bounding-box diagonal.\n\n";
+  for (std::size_t i = 0; i < headers.size(); ++i)
+    md << "| " << headers[i] << " ";
+  md << "|\n";
+  for (std::size_t i = 0; i < headers.size(); ++i)
+    md << (i < 2 ? "|---" : "|--:");
+  md << "|\n";
+  for (std::size_t i = 0; i < csv_headers.size(); ++i)
+    csv << (i ? "," : "") << csv_headers[i];
+  csv << "\n";
+  for (const Result& r : results) {
+    const std::vector<std::string> cells = rowCells(r, with_reference);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      std::string cell = cells[i];
+      std::replace(cell.begin(), cell.end(), '|', '/');
+      md << "| " << (cell.empty() ? "-" : cell) << " ";
+      csv << (i ? "," : "") << csvQuote(cells[i]);
+    }
+    md << "|\n";
+    csv << "\n";
+  }
+  md << "\nNotes:\n";
+  for (const Result& r : results)
+    md << "- " << r.method << ": " << (r.note.empty() ? "-" : r.note) << "\n";
+  md << "- Vertices/faces are counted after welding identical coordinates by the evaluation; "
+        "vertices are the referenced ones.\n";
+  md << "- Time: wall time of the reconstruction in its child process (peers include normal "
+        "estimation when the input has none), without writing the mesh.\n";
+  char buf[320];
+  std::snprintf(buf, sizeof(buf),
+                "- Peak MB: ru_maxrss of the method's forked child: the parent's anonymous pages it "
+                "inherits plus what the method touches (the parent had %.1f MB resident at fork, "
+                "mostly shared libraries).\n",
+                baseline_mb);
+  md << buf;
+  if (!writeAtomically(out_dir + "/results.md", md.str()) || !writeAtomically(out_dir + "/results.csv", csv.str())) {
+    print_error("Cannot write the results in %s\n", out_dir.c_str());
+    return 1;
+  }
+  std::printf("\n%s", md.str().c_str());
+  print_info("Wrote %s/results.md, %s/results.csv\n", out_dir.c_str(), out_dir.c_str());
+  return 0;
+}
