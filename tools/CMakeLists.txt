@@ -20,6 +20,11 @@ if(PCL_SIMPLEX_WITH_PCL)
   pcl_simplex_set_warnings(pcl_simplex_reconstruct)
   install(TARGETS pcl_simplex_reconstruct EXPORT pcl_simplexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+  # Robustness inputs (noise, outliers, analytic torus).
+  add_executable(pcl_simplex_perturb pcl_simplex_perturb.cpp)
+  target_link_libraries(pcl_simplex_perturb PRIVATE pcl_simplex pcl_simplex_tool_io)
+  pcl_simplex_set_warnings(pcl_simplex_perturb)
+
   # Paper Figure 2: metric adaptation on a cube.
   add_executable(pcl_simplex_figure2_cube pcl_simplex_figure2_cube.cpp)
   target_link_libraries(pcl_simplex_figure2_cube PRIVATE pcl_simplex pcl_simplex_tool_io)
