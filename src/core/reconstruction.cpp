@@ -187,9 +187,13 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   // (relative) over the last kResidualWindow steps.
   constexpr int kResidualWindow = 10;
   constexpr double kResidualTolerance = 2e-3;
+  constexpr int kAdaptationCycles = 8;
   auto deform = [&](Deformer& deformer, const Run& run, int max_iterations, bool adaptive) {
     int calm = 0;
     double residuals[kResidualWindow] = {};
+    // Metric adaptation needs a few update cycles to move the vertices: no early stop before.
+    const bool adapting = adaptive && params.gamma > 0.0;
+    const int min_iterations = adapting ? std::min(max_iterations, kAdaptationCycles * params.adapt_every) : 0;
     for (int it = 0; it < max_iterations; ++it) {
       if (adaptive && params.gamma > 0.0 && it > 0 && it % params.adapt_every == 0)
         adaptReferenceMetrics(result.mesh, deformer.geometry(), state.reference_eps, params.gamma);
@@ -211,10 +215,12 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
         if (!progress(info))
           return false;
       }
-      if (calm >= 5 && it >= 10)
-        break;
       const double before = residuals[it % kResidualWindow];
       residuals[it % kResidualWindow] = r.mean_data_distance;
+      if (it < min_iterations)
+        continue;
+      if (calm >= 5 && it >= 10)
+        break;
       if (it >= 2 * kResidualWindow && r.data_found > 0 &&
           std::abs(r.mean_data_distance - before) <= kResidualTolerance * r.mean_data_distance)
         break;

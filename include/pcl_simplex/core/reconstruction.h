@@ -7,7 +7,8 @@
  * mesh (uniform 1-to-4 through the dual triangulation), lowers the rigidity toward its minimum and
  * shrinks D toward its final value. A run ends when the mean displacement stays below
  * convergence x mean edge length, when the mean vertex-to-data distance has changed by less than
- * 0.2 % over 10 iterations, or at the iteration cap.
+ * 0.2 % over 10 iterations (not before 8 adaptation cycles while metrics adapt), or at the
+ * iteration cap.
  */
 #pragma once
 
