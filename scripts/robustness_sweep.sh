@@ -27,23 +27,22 @@ for input in bunny torus; do
   for sigma in 0 0.0025 0.005 0.01; do
     name="${input}_noise_$sigma"
     "$bin/pcl_simplex_perturb" "$src" "$OUT/$name.pcd" -noise $sigma -seed 7 > /dev/null
-    cases+=("$name|$ref|noise $(echo "$sigma * 100" | bc -l | sed 's/0*$//;s/\.$//') %")
+    cases+=("$name|$ref|noise $(awk -v x=$sigma 'BEGIN { printf "%g", 100 * x }') %")
   done
   for frac in 0.01 0.05 0.10; do
     name="${input}_outliers_$frac"
     "$bin/pcl_simplex_perturb" "$src" "$OUT/$name.pcd" -outliers $frac -seed 11 > /dev/null
-    cases+=("$name|$ref|outliers $(echo "$frac * 100" | bc -l | sed 's/0*$//;s/\.$//') %")
+    cases+=("$name|$ref|outliers $(awk -v x=$frac 'BEGIN { printf "%g", 100 * x }') %")
   done
 done
 cases+=("bunny_missing3|$DATA/reconstruction/bun_zipper.ply|3 of 10 scans missing")
 
-for c in "${cases[@]}"; do
+[ "${TABLE_ONLY:-0}" = 1 ] || for c in "${cases[@]}"; do
   IFS='|' read -r name ref label <<< "$c"
   "$bin/pcl_simplex_compare" "$OUT/$name.pcd" -reference "$ref" -out "$OUT/$name" -methods "$METHODS" \
     -samples "$SAMPLES" > "$OUT/$name.log" 2>&1 || echo "compare failed on $name (see $OUT/$name.log)"
-  echo "$name|$label" >> "$OUT/cases.txt.new"
 done
-mv "$OUT/cases.txt.new" "$OUT/cases.txt"
+for c in "${cases[@]}"; do IFS='|' read -r name ref label <<< "$c"; echo "$name|$label"; done > "$OUT/cases.txt"
 python3 - "$OUT" <<'PY'
 import csv, sys
 out = sys.argv[1]
