@@ -12,7 +12,7 @@ if(PCL_SIMPLEX_WITH_PCL)
   pcl_simplex_set_warnings(pcl_simplex_tool_io)
 
   add_executable(pcl_simplex_reconstruct pcl_simplex_reconstruct.cpp)
-  target_link_libraries(pcl_simplex_reconstruct PRIVATE pcl_simplex pcl_simplex_tool_io)
+  target_link_libraries(pcl_simplex_reconstruct PRIVATE pcl_simplex pcl_simplex_tool_io pcl_filters)
   if(TARGET pcl_simplex_organized)
     target_link_libraries(pcl_simplex_reconstruct PRIVATE pcl_simplex_organized)
     target_compile_definitions(pcl_simplex_reconstruct PRIVATE PCL_SIMPLEX_HAVE_ORGANIZED)

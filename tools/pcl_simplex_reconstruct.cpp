@@ -9,6 +9,7 @@
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 #include <pcl/conversions.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
 
 #ifdef PCL_SIMPLEX_HAVE_ORGANIZED
@@ -52,6 +53,8 @@ printHelp(const char* name)
   print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adapt_every);
   print_info("    -refine T            : refinement threshold, fraction of the initial mean face area, 0 = off (default: %g)\n",
              d.refine);
+  print_info("    -sor K               : drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n"
+             "                           1 standard deviation), 0 = off (default: 0)\n");
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
   print_info("    -init mesh.{ply,vtk,obj} : closed triangle mesh to start from instead of a sphere\n");
   print_info("    -polygons            : write the simplex faces as polygons instead of triangles\n");
@@ -61,7 +64,7 @@ printHelp(const char* name)
 const char* const kValueOptions[] = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
                                      "-damping", "-rigidity", "-min_rigidity", "-distance", "-initial_distance",
                                      "-convergence", "-threads", "-init", "-attraction", "-neighbors",
-                                     "-gamma", "-adapt_every", "-refine"};
+                                     "-gamma", "-adapt_every", "-refine", "-sor"};
 const char* const kSwitches[] = {"-polygons", "-quiet", "-h", "--help"};
 
 bool
@@ -163,9 +166,13 @@ main(int argc, char** argv)
     print_error("Invalid parameter: %s\n", e.what());
     return 1;
   }
-  int neighbors = 8;
-  if (!parseChecked(argc, argv, "-neighbors", neighbors))
+  int neighbors = 8, sor = 0;
+  if (!parseChecked(argc, argv, "-neighbors", neighbors) || !parseChecked(argc, argv, "-sor", sor))
     return 1;
+  if (sor < 0 || sor > 1000) {
+    print_error("Invalid parameter: sor = %d, expected 0 (off) to 1000\n", sor);
+    return 1;
+  }
   if (neighbors < 1 || neighbors > 64) {
     print_error("Invalid parameter: neighbors = %d, expected 1 to 64\n", neighbors);
     return 1;
@@ -189,6 +196,16 @@ main(int argc, char** argv)
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::fromPCLPointCloud2(blob, *cloud);
   print_info("  %zu points\n", cloud->size());
+  if (sor > 0) {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+    filter.setInputCloud(cloud);
+    filter.setMeanK(sor);
+    filter.setStddevMulThresh(1.0);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr kept(new pcl::PointCloud<pcl::PointXYZ>);
+    filter.filter(*kept);
+    print_info("  statistical outlier removal (k = %d): %zu points kept\n", sor, kept->size());
+    cloud = kept;
+  }
 
   pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
   simplex.setParameters(p);

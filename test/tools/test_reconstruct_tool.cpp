@@ -46,6 +46,7 @@ TEST(ReconstructTool, ArgumentErrorsExitNonZeroAndWriteNothing)
   EXPECT_NE(run(sample + " " + out + " -alpha 5"), 0);           // out of range
   EXPECT_NE(run(sample + " " + out + " -damping 0"), 0);
   EXPECT_NE(run(sample + " " + out + " -bogus 1"), 0);           // unknown option
+  EXPECT_NE(run(sample + " " + out + " -sor -3"), 0);            // negative neighbour count
   EXPECT_NE(run(sample + " " + tempPath("x.stl")), 0);           // unsupported output
   EXPECT_FALSE(exists(out));
   // A truncated input file.
@@ -58,6 +59,14 @@ TEST(ReconstructTool, ArgumentErrorsExitNonZeroAndWriteNothing)
   EXPECT_NE(run(truncated + " " + out), 0);
   EXPECT_FALSE(exists(out));
   std::remove(truncated.c_str());
+}
+
+TEST(ReconstructTool, OutlierFilterOption)
+{
+  const std::string out = tempPath("bunny_sor.ply");
+  ASSERT_EQ(run(std::string(PCL_SIMPLEX_SAMPLE) + " " + out + " -sor 16 -max_vertices 500 -iterations 20 -quiet"), 0);
+  EXPECT_TRUE(exists(out));
+  std::remove(out.c_str());
 }
 
 TEST(ReconstructTool, ReconstructsTheBundledSample)
