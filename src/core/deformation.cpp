@@ -58,6 +58,26 @@ stiffness(double x)
   return std::exp(-8.0 * t * t);
 }
 
+namespace {
+
+/** Default reference metrics of v: 1/3 each; a contour vertex (two neighbours on the contour, one
+  * inside) spaces along the contour only, so the contour does not shrink toward the interior
+  * (1-simplex normal continuity). */
+std::array<double, 3>
+defaultReferenceEps(const SimplexMesh& mesh, VertexId v)
+{
+  for (int i = 0; i < 3; ++i)
+    if (mesh.isBoundary(mesh.vertexFace(v, i))) {
+      std::array<double, 3> e{};
+      e[i] = 0.5;
+      e[(i + 1) % 3] = 0.5;
+      return e;
+    }
+  return {{1.0 / 3, 1.0 / 3, 1.0 / 3}};
+}
+
+} // namespace
+
 void
 DeformationState::reset(const SimplexMesh& mesh)
 {
@@ -67,16 +87,8 @@ DeformationState::reset(const SimplexMesh& mesh)
   beta_weight.assign(n, 1.0);
   reference_eps.assign(n, {{1.0 / 3, 1.0 / 3, 1.0 / 3}});
   reference_phi.assign(n, 0.0);
-  // Contour vertices: two neighbours on the contour, one inside. Spacing along the contour only,
-  // so the contour does not shrink toward the interior (1-simplex normal continuity).
   for (VertexId v : mesh.vertices())
-    for (int i = 0; i < 3; ++i)
-      if (mesh.isBoundary(mesh.vertexFace(v, i))) {
-        auto& e = reference_eps[v.idx()];
-        e[i] = 0.5;
-        e[(i + 1) % 3] = 0.5;
-        e[(i + 2) % 3] = 0.0;
-      }
+    reference_eps[v.idx()] = defaultReferenceEps(mesh, v);
 }
 
 void
@@ -84,29 +96,22 @@ DeformationState::refresh(const SimplexMesh& mesh, const std::vector<VertexId>& 
 {
   const std::size_t n = mesh.vertexCapacity();
   const std::size_t old = previous.size();
-  previous.resize(n);
   alpha_weight.resize(n, 1.0);
   beta_weight.resize(n, 1.0);
   reference_eps.resize(n, {{1.0 / 3, 1.0 / 3, 1.0 / 3}});
   reference_phi.resize(n, 0.0);
-  auto defaults = [&](std::size_t v) {
-    alpha_weight[v] = 1.0;
-    beta_weight[v] = 1.0;
-    reference_phi[v] = 0.0;
-    reference_eps[v] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}};
-    for (int i = 0; i < 3; ++i)
-      if (mesh.isBoundary(mesh.vertexFace(VertexId(static_cast<std::uint32_t>(v)), i))) {
-        reference_eps[v][i] = 0.5;
-        reference_eps[v][(i + 1) % 3] = 0.5;
-        reference_eps[v][(i + 2) % 3] = 0.0;
-      }
+  auto defaults = [&](VertexId v) {
+    alpha_weight[v.idx()] = 1.0;
+    beta_weight[v.idx()] = 1.0;
+    reference_phi[v.idx()] = 0.0;
+    reference_eps[v.idx()] = defaultReferenceEps(mesh, v);
   };
   for (std::size_t v = old; v < n; ++v)
     if (mesh.isAlive(VertexId(static_cast<std::uint32_t>(v))))
-      defaults(v);
+      defaults(VertexId(static_cast<std::uint32_t>(v)));
   for (VertexId v : changed)
     if (mesh.isAlive(v))
-      defaults(v.idx());
+      defaults(v);
   previous = mesh.positions();
 }
 
