@@ -1,4 +1,5 @@
 #include <pcl_simplex/io/cyberware_echo.h>
+#include "number_parsing.h"
 
 #include <charconv>
 #include <cmath>
@@ -11,6 +12,9 @@
 
 namespace pcl_simplex {
 namespace io {
+
+using detail::parseReal;
+using detail::parseInteger;
 
 namespace {
 
@@ -53,32 +57,6 @@ trim(const std::string& s)
     return {};
   const auto e = s.find_last_not_of(ws);
   return s.substr(b, e - b + 1);
-}
-
-bool
-parseInteger(const std::string& text, std::int64_t& value)
-{
-  const char* b = text.data();
-  const char* e = text.data() + text.size();
-  if (b != e && *b == '+')
-    ++b;
-  if (b == e)
-    return false;
-  const auto result = std::from_chars(b, e, value);
-  return result.ec == std::errc() && result.ptr == e;
-}
-
-bool
-parseReal(const std::string& text, double& value)
-{
-  const char* b = text.data();
-  const char* e = text.data() + text.size();
-  if (b != e && *b == '+')
-    ++b;
-  if (b == e)
-    return false;
-  const auto result = std::from_chars(b, e, value);
-  return result.ec == std::errc() && result.ptr == e && std::isfinite(value);
 }
 
 class KeyTable

@@ -1,5 +1,6 @@
 #include <pcl_simplex/io/io_errors.h>
 #include <pcl_simplex/io/scan_merge.h>
+#include "number_parsing.h"
 
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
@@ -22,20 +23,9 @@ namespace io {
 
 namespace fs = std::filesystem;
 
-namespace {
+using detail::parseReal;
 
-bool
-parseReal(const std::string& text, double& value)
-{
-  const char* b = text.data();
-  const char* e = text.data() + text.size();
-  if (b != e && *b == '+')
-    ++b;
-  if (b == e)
-    return false;
-  const auto r = std::from_chars(b, e, value);
-  return r.ec == std::errc() && r.ptr == e && std::isfinite(value);
-}
+namespace {
 
 std::string
 where(const std::string& source, int line)
