@@ -19,6 +19,7 @@
  * x, y, z only. Normal estimation and spacing are done inside each peer's child, so they are
  * included in that peer's time and memory.
  */
+#include "io_tool_args.h"
 #include "tool_io.h"
 
 #include <pcl_simplex/eval/evaluate.h>
@@ -54,6 +55,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -97,16 +99,8 @@ printHelp(const char* name)
              kMcResolution);
 }
 
-const char* const kValueOptions[] = {"-reference", "-out", "-methods", "-depth", "-samples", "-threads"};
-
-bool
-isValueOption(const std::string& a)
-{
-  for (const char* k : kValueOptions)
-    if (a == k)
-      return true;
-  return false;
-}
+const std::set<std::string> kValueOptions = {"-reference", "-out", "-methods", "-depth", "-samples", "-threads"};
+const std::set<std::string> kSwitches = {"-h", "--help"};
 
 /** Strict integer option: present without a readable integer value is an error. */
 bool
@@ -584,17 +578,10 @@ main(int argc, char** argv)
   }
   print_info("Compare surface reconstructions. For more information, use: %s -h\n", argv[0]);
   std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (isValueOption(a)) {
-      ++i;
-      continue;
-    }
-    if (!a.empty() && a[0] == '-') {
-      print_error("Unknown option %s (see -h)\n", a.c_str());
-      return 1;
-    }
-    positional.push_back(a);
+  std::string argument_error;
+  if (!pcl_simplex::tools::splitArguments(argc, argv, kSwitches, kValueOptions, positional, argument_error)) {
+    print_error("%s\n", argument_error.c_str());
+    return 1;
   }
   if (positional.size() != 1) {
     print_error("Expected one input file, got %zu file arguments (see -h)\n", positional.size());

@@ -1,6 +1,7 @@
 /** \file pcl_simplex_reconstruct.cpp
  *  \brief Reconstruct a closed surface from a point cloud (no normals needed) with a deformable
  *         simplex mesh; pcl_tools style. */
+#include "io_tool_args.h"
 #include "tool_io.h"
 
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
@@ -18,6 +19,7 @@
 #endif
 
 #include <chrono>
+#include <set>
 #include <cstdio>
 
 using namespace pcl::console;
@@ -61,29 +63,11 @@ printHelp(const char* name)
   print_info("    -quiet               : no progress bar\n");
 }
 
-const char* const kValueOptions[] = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
-                                     "-damping", "-rigidity", "-min_rigidity", "-distance", "-initial_distance",
-                                     "-convergence", "-threads", "-init", "-attraction", "-neighbors",
-                                     "-gamma", "-adapt_every", "-refine", "-sor"};
-const char* const kSwitches[] = {"-polygons", "-quiet", "-h", "--help"};
-
-bool
-isValueOption(const std::string& a)
-{
-  for (const char* k : kValueOptions)
-    if (a == k)
-      return true;
-  return false;
-}
-
-bool
-isSwitch(const std::string& a)
-{
-  for (const char* k : kSwitches)
-    if (a == k)
-      return true;
-  return false;
-}
+const std::set<std::string> kValueOptions = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
+                                             "-damping", "-rigidity", "-min_rigidity", "-distance",
+                                             "-initial_distance", "-convergence", "-threads", "-init", "-attraction",
+                                             "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor"};
+const std::set<std::string> kSwitches = {"-polygons", "-quiet", "-h", "--help"};
 
 /** Parse a numeric option strictly: a present option without a readable value is an error. */
 template <typename T>
@@ -120,19 +104,10 @@ main(int argc, char** argv)
   }
   print_info("Reconstruct a surface with a deformable simplex mesh. For more information, use: %s -h\n", argv[0]);
   std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (isValueOption(a)) {
-      ++i;
-      continue;
-    }
-    if (isSwitch(a))
-      continue;
-    if (!a.empty() && a[0] == '-') {
-      print_error("Unknown option %s (see -h)\n", a.c_str());
-      return 1;
-    }
-    positional.push_back(a);
+  std::string error;
+  if (!pcl_simplex::tools::splitArguments(argc, argv, kSwitches, kValueOptions, positional, error)) {
+    print_error("%s\n", error.c_str());
+    return 1;
   }
   if (positional.size() != 2) {
     print_error("Expected one input and one output file, got %zu file arguments (see -h)\n", positional.size());
