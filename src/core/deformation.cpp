@@ -13,14 +13,7 @@ namespace pcl_simplex {
 
 namespace {
 
-void
-requireRange(double value, double lo, double hi, bool lo_open, const char* name)
-{
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (!ok)
-    throw InvalidInputError(std::string(name) + " = " + std::to_string(value) + ", expected a value in " +
-                            (lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
+using detail::requireInRange;
 
 constexpr std::uint8_t kNoContour = 255;
 constexpr double kMaxFootRatio = 0.95; // d / r used in the reference height
@@ -31,16 +24,16 @@ constexpr double kMaxStepOverReferenceEdge = 2.0;
 void
 DeformationParams::validate() const
 {
-  requireRange(alpha, 0.0, 1.0, false, "alpha");
-  requireRange(beta, 0.0, 1.0, false, "beta");
+  requireInRange(alpha, 0.0, 1.0, false, "alpha");
+  requireInRange(beta, 0.0, 1.0, false, "beta");
   // Below 0.1 the scheme keeps over 90 % of the velocity: oscillations no longer decay within
   // practical iteration counts and the mesh drifts (measured in the stability test).
-  requireRange(damping, 0.1, 1.0, false, "damping");
-  requireRange(distance, 0.0, 1e300, false, "distance D");
-  requireRange(cutoff, 1.0, 100.0, false, "cutoff");
-  requireRange(max_step, 0.0, 1.0, true, "max_step");
-  requireRange(data_attraction, 0.0, 10.0, false, "data attraction");
-  requireRange(attraction_tangential, 0.0, 1.0, false, "attraction tangential fraction");
+  requireInRange(damping, 0.1, 1.0, false, "damping");
+  requireInRange(distance, 0.0, 1e300, false, "distance D");
+  requireInRange(cutoff, 1.0, 100.0, false, "cutoff");
+  requireInRange(max_step, 0.0, 1.0, true, "max_step");
+  requireInRange(data_attraction, 0.0, 10.0, false, "data attraction");
+  requireInRange(attraction_tangential, 0.0, 1.0, false, "attraction tangential fraction");
   if (attraction_smoothing < 0 || attraction_smoothing > 16)
     throw InvalidInputError("attraction smoothing = " + std::to_string(attraction_smoothing) + ", expected 0 to 16");
   if (reassign_every < 1)

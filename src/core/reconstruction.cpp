@@ -17,14 +17,6 @@ namespace pcl_simplex {
 
 namespace {
 
-void
-requireFraction(double value, double lo, double hi, const char* name)
-{
-  if (!std::isfinite(value) || !(value > lo) || !(value <= hi))
-    throw InvalidInputError(std::string(name) + " = " + std::to_string(value) + ", expected a value in (" +
-                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
 /** Sets the thread count and disables nested parallelism for the fit, restoring both on exit.
   * FLANN opens an OpenMP region inside every single query; nested inside our parallel loops those
   * would each create a team (measured: more than half the run time in libgomp and futex calls). */
@@ -74,12 +66,12 @@ ReconstructionParams::validate() const
   if (min_rigidity < 1 || min_rigidity > rigidity)
     throw InvalidInputError("min rigidity = " + std::to_string(min_rigidity) + ", expected 1 to rigidity (" +
                             std::to_string(rigidity) + ")");
-  requireFraction(distance, 0.0, 1.0, "distance");
-  requireFraction(initial_distance, 0.0, 10.0, "initial distance");
+  detail::requireInRange(distance, 0.0, 1.0, true, "distance");
+  detail::requireInRange(initial_distance, 0.0, 10.0, true, "initial distance");
   if (initial_distance < distance)
     throw InvalidInputError("initial distance = " + std::to_string(initial_distance) + ", expected >= distance (" +
                             std::to_string(distance) + ")");
-  requireFraction(convergence, 0.0, 1.0, "convergence");
+  detail::requireInRange(convergence, 0.0, 1.0, true, "convergence");
   if (!std::isfinite(gamma) || gamma < 0.0 || gamma > 0.5)
     throw InvalidInputError("gamma = " + std::to_string(gamma) + ", expected 0 (off) to 0.5");
   if (adapt_every < 1)

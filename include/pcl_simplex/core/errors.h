@@ -14,6 +14,7 @@
  */
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -42,6 +43,17 @@ public:
 
 namespace detail {
 [[noreturn]] void throwTopologyError(const char* file, int line, const std::string& message);
+
+/** \brief Throw InvalidInputError naming the parameter unless value is finite and in [lo, hi]
+  * ((lo, hi] when lo_open). */
+inline void
+requireInRange(double value, double lo, double hi, bool lo_open, const char* name)
+{
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (!ok)
+    throw InvalidInputError(std::string(name) + " = " + std::to_string(value) + ", expected a value in " +
+                            (lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
 } // namespace detail
 
 } // namespace pcl_simplex
