@@ -55,6 +55,9 @@ printHelp(const char* name)
   print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adapt_every);
   print_info("    -refine T            : refinement threshold, fraction of the initial mean face area, 0 = off (default: %g)\n",
              d.refine);
+  print_info("    -open_missing K      : leave out faces with no data point within K x the median point spacing\n"
+             "                           (opens the surface where the data is missing), 0 = closed (default: %g)\n",
+             d.open_missing);
   print_info("    -sor K               : drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n"
              "                           1 standard deviation), 0 = off (default: 0)\n");
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
@@ -66,7 +69,8 @@ printHelp(const char* name)
 const std::set<std::string> kValueOptions = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
                                              "-damping", "-rigidity", "-min_rigidity", "-distance",
                                              "-initial_distance", "-convergence", "-threads", "-init", "-attraction",
-                                             "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor"};
+                                             "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor",
+                                             "-open_missing"};
 const std::set<std::string> kSwitches = {"-polygons", "-quiet", "-h", "--help"};
 
 /** Parse a numeric option strictly: a present option without a readable value is an error. */
@@ -131,7 +135,8 @@ main(int argc, char** argv)
       !parseChecked(argc, argv, "-initial_distance", p.initial_distance) ||
       !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
       !parseChecked(argc, argv, "-attraction", p.data_attraction) || !parseChecked(argc, argv, "-gamma", p.gamma) ||
-      !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine))
+      !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine) ||
+      !parseChecked(argc, argv, "-open_missing", p.open_missing))
     return 1;
   if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
     p.min_rigidity = p.rigidity;
@@ -253,6 +258,9 @@ main(int argc, char** argv)
              static_cast<std::size_t>(mesh.cloud.width) * mesh.cloud.height, mesh.polygons.size());
   print_info("  iterations %d over %d levels, %d refinement passes (%zu faces split), vertex-to-data distance mean %g, max %g\n",
              r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.mean_distance, r.max_distance);
+  if (r.num_omitted_faces > 0)
+    print_info("  %zu faces left out: no data within %g x the point spacing %g (-open_missing 0 keeps it closed)\n",
+               r.num_omitted_faces, p.open_missing, r.point_spacing);
   print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
   return 0;
 }

@@ -90,6 +90,19 @@ public:
     *  closest point, as in the paper). Only with the default search (no setSearchMethod). */
   inline void setNeighbors(int k) { neighbors_ = k; }
   inline int getNeighbors() const { return neighbors_; }
+  /** \brief Metric-parameter adaptation gain gamma (paper §4.1, 0.03-0.25), 0 = off (default 0.06). */
+  inline void setGamma(double g) { params_.gamma = g; }
+  inline double getGamma() const { return params_.gamma; }
+  /** \brief Iterations between two metric adaptations (default 10). */
+  inline void setAdaptEvery(int p) { params_.adapt_every = p; }
+  inline int getAdaptEvery() const { return params_.adapt_every; }
+  /** \brief Refinement threshold as a fraction of the initial mean face area (paper §4.2), 0 = off (default 0.01). */
+  inline void setRefine(double t) { params_.refine = t; }
+  inline double getRefine() const { return params_.refine; }
+  /** \brief Leave out the faces with no data point within k x the median point spacing, opening the
+    *  surface where the data is missing (paper's end contours); 0 = closed surface (default 3). */
+  inline void setOpenMissing(double k) { params_.open_missing = k; }
+  inline double getOpenMissing() const { return params_.open_missing; }
   /** \brief OpenMP threads, 0 = default (default 0). */
   inline void setNumberOfThreads(int n) { params_.threads = n; }
   inline int getNumberOfThreads() const { return params_.threads; }
@@ -117,6 +130,11 @@ public:
   inline const pcl_simplex::SimplexMesh& getSimplexMesh() const { return result_.mesh; }
   /** \brief Iterations, levels and final distances of the last reconstruction. */
   inline const pcl_simplex::ReconstructionResult& getResult() const { return result_; }
+  /** \brief Faces left out of the output (no data near them), or nullptr when the surface is closed. */
+  inline const std::vector<std::uint8_t>* omittedFaces() const
+  {
+    return result_.omitted_faces.empty() ? nullptr : &result_.omitted_faces;
+  }
 
 protected:
   using SurfaceReconstruction<PointInT>::input_;

@@ -10,6 +10,7 @@ add_library(pcl_simplex_core
   deformation.cpp
   subdivision.cpp
   reconstruction.cpp
+  missing_data.cpp
   topology_operators.cpp
   adaptation.cpp
 )

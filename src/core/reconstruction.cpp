@@ -3,6 +3,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/missing_data.h>
 #include <pcl_simplex/core/subdivision.h>
 
 #include <algorithm>
@@ -82,6 +83,7 @@ ReconstructionParams::validate() const
     throw InvalidInputError("refine passes = " + std::to_string(refine_passes) + ", expected 0 to 1000");
   if (refine_iterations < 1)
     throw InvalidInputError("refine iterations = " + std::to_string(refine_iterations) + ", expected >= 1");
+  detail::requireInRange(open_missing, 0.0, 1000.0, false, "open missing");
   if (threads < 0 || threads > 1024)
     throw InvalidInputError("threads = " + std::to_string(threads) + ", expected 0 (default) to 1024");
   DeformationParams d;
@@ -288,6 +290,12 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     }
   }
   result.iterations = total;
+  result.point_spacing = medianPointSpacing(points);
+  if (params.open_missing > 0.0 && result.point_spacing > 0.0 && !result.cancelled) {
+    result.omitted_faces = facesAwayFromData(result.mesh, query, params.open_missing * result.point_spacing);
+    result.num_omitted_faces =
+      static_cast<std::size_t>(std::count(result.omitted_faces.begin(), result.omitted_faces.end(), 1));
+  }
   return result;
 }
 

@@ -1,7 +1,9 @@
+#include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/triangulation.h>
 
 #include <cmath>
+#include <string>
 
 namespace pcl_simplex {
 
@@ -59,20 +61,43 @@ facePoint(const SimplexMesh& mesh, FaceId f)
   return solve3(A, b, x) ? x : centroid;
 }
 
+bool
+isOutputFace(const SimplexMesh& mesh, FaceId f, const std::vector<std::uint8_t>* omit_faces)
+{
+  return mesh.isAlive(f) && !mesh.isBoundary(f) && !(omit_faces && (*omit_faces)[f.idx()] != 0);
+}
+
+std::vector<std::uint8_t>
+outputVertices(const SimplexMesh& mesh, const std::vector<std::uint8_t>* omit_faces)
+{
+  if (omit_faces && omit_faces->size() < mesh.faceCapacity())
+    throw InvalidInputError("omitted-face flags cover " + std::to_string(omit_faces->size()) + " faces, expected " +
+                            std::to_string(mesh.faceCapacity()));
+  std::vector<std::uint8_t> used(mesh.vertexCapacity(), 0);
+  for (VertexId v : mesh.vertices())
+    for (int i = 0; i < 3 && !used[v.idx()]; ++i)
+      used[v.idx()] = isOutputFace(mesh, mesh.vertexFace(v, i), omit_faces) ? 1 : 0;
+  return used;
+}
+
 TriangleMesh
-toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std::uint32_t>* hole_vertices)
+toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std::uint32_t>* hole_vertices,
+               const std::vector<std::uint8_t>* omit_faces)
 {
   TriangleMesh out;
   if (hole_vertices)
     hole_vertices->clear();
   if (mode == TriangulationMode::FaceFan) {
+    const std::vector<std::uint8_t> used = outputVertices(mesh, omit_faces);
     std::vector<std::uint32_t> index(mesh.vertexCapacity(), kInvalidIndex);
     for (VertexId v : mesh.vertices()) {
+      if (!used[v.idx()])
+        continue;
       index[v.idx()] = static_cast<std::uint32_t>(out.points.size());
       out.points.push_back(mesh.position(v));
     }
     for (FaceId f : mesh.faces()) {
-      if (mesh.isBoundary(f))
+      if (!isOutputFace(mesh, f, omit_faces))
         continue;
       const std::uint32_t c = static_cast<std::uint32_t>(out.points.size());
       out.points.push_back(facePoint(mesh, f));
@@ -87,6 +112,8 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
     return out;
   }
   // Dual: a point per face, a triangle per vertex with its three faces in CCW order.
+  if (omit_faces)
+    throw InvalidInputError("toTriangleMesh: omitted faces are supported in FaceFan mode only");
   std::vector<std::uint32_t> index(mesh.faceCapacity(), kInvalidIndex);
   for (FaceId f : mesh.faces()) {
     index[f.idx()] = static_cast<std::uint32_t>(out.points.size());

@@ -8,21 +8,25 @@
 namespace pcl_simplex {
 
 void
-toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output)
+toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
+              const std::vector<std::uint8_t>* omit_faces)
 {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   output.polygons.clear();
   if (polygons) {
+    const std::vector<std::uint8_t> used = outputVertices(mesh, omit_faces);
     std::vector<std::uint32_t> index(mesh.vertexCapacity(), kInvalidIndex);
     cloud.reserve(mesh.numVertices());
     for (VertexId v : mesh.vertices()) {
+      if (!used[v.idx()])
+        continue;
       index[v.idx()] = static_cast<std::uint32_t>(cloud.size());
       const Vec3& p = mesh.position(v);
       cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)));
     }
     output.polygons.reserve(mesh.numSurfaceFaces());
     for (FaceId f : mesh.faces()) {
-      if (mesh.isBoundary(f))
+      if (!isOutputFace(mesh, f, omit_faces))
         continue;
       pcl::Vertices poly;
       for (VertexId v : mesh.faceVertices(f))
@@ -31,7 +35,7 @@ toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output)
     }
   }
   else {
-    const TriangleMesh t = toTriangleMesh(mesh, TriangulationMode::FaceFan);
+    const TriangleMesh t = toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, omit_faces);
     cloud.reserve(t.points.size());
     for (const Vec3& p : t.points)
       cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)));

@@ -76,6 +76,36 @@ TEST(SimplexMeshReconstruction, ReconstructsAClosedSphere)
   EXPECT_GT(pcl_simplex::signedVolume(t), 0.0);
 }
 
+TEST(SimplexMeshReconstruction, OpensTheSurfaceWhereDataIsMissing)
+{
+  // A unit sphere seen from above: its cap below z = -0.5 (radius 0.87) has no data.
+  auto sphere = sphereCloud<pcl::PointXYZ>(6000, 1.0f);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : *sphere)
+    if (p.z > -0.5f)
+      cloud->push_back(p);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  pcl::PolygonMesh open_mesh;
+  s.reconstruct(open_mesh);
+  ASSERT_FALSE(open_mesh.polygons.empty());
+  EXPECT_GT(s.getResult().num_omitted_faces, 0u);
+  const pcl_simplex::TriangleMeshCheck open_check = pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(open_mesh));
+  EXPECT_GT(open_check.boundary_edges, 0u);
+  EXPECT_EQ(open_check.non_manifold_edges, 0u);
+  EXPECT_EQ(open_check.non_manifold_vertices, 0u);
+  // The membrane across the unseen cap is gone: no output vertex lies far below the data.
+  ASSERT_GT(s.getResult().point_spacing, 0.0);
+  for (const auto& p : verticesOf(open_mesh))
+    ASSERT_GT(p.z, -0.5f - 0.1f) << "a vertex far below the data";
+  s.setOpenMissing(0.0);
+  pcl::PolygonMesh closed_mesh;
+  s.reconstruct(closed_mesh);
+  EXPECT_EQ(s.getResult().num_omitted_faces, 0u);
+  EXPECT_TRUE(pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(closed_mesh)).isClosedManifold());
+}
+
 TEST(SimplexMeshReconstruction, PolygonOutputAndCloudOverload)
 {
   auto cloud = sphereCloud<pcl::PointXYZ>(2000, 1.0f);

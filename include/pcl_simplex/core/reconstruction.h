@@ -63,6 +63,10 @@ struct ReconstructionParams
   int refine_passes = 8;
   /** \brief Iterations of deformation after each refinement pass, >= 1. */
   int refine_iterations = 30;
+  /** \brief Open the mesh where the data is missing: faces with no data point within
+    *  open_missing x the median point spacing of their face point are left out of the output
+    *  (missing_data.h). 0 keeps the surface closed. */
+  double open_missing = 3.0;
   /** \brief Shape constraint of the internal force. */
   ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
   /** \brief OpenMP threads, 0 = default. */
@@ -96,6 +100,11 @@ struct ReconstructionResult
   bool cancelled = false;
   double mean_distance = 0;  ///< mean vertex-to-closest-data distance (absolute units)
   double max_distance = 0;
+  double point_spacing = 0;  ///< median nearest-neighbour distance of the data (absolute units)
+  /** \brief Per face id: 1 = left out of the output, no data near it (see open_missing); empty
+    *  when the surface is kept closed. Pass to toTriangleMesh() / toPolygonMesh(). */
+  std::vector<std::uint8_t> omitted_faces;
+  std::size_t num_omitted_faces = 0;
 };
 
 /** \brief Axis-aligned bounds of a point set. */

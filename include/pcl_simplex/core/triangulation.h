@@ -6,7 +6,8 @@
  *  - FaceFan: the mesh's own vertices plus one point per surface face, each face a fan of triangles
  *    around its point. Output vertex k < V is the k-th live simplex vertex (in index order).
  *    Boundary faces are left open. A closed simplex mesh gives a closed, consistently oriented,
- *    edge-manifold triangle mesh.
+ *    edge-manifold triangle mesh. Faces can also be omitted on request (facesAwayFromData());
+ *    the vertices of omitted faces only are dropped, the others keep their order.
  *  - Dual: one triangle per simplex vertex, with corners at the face points of its three faces;
  *    output vertex k is the k-th live face (boundary faces included, listed in hole_vertices), so
  *    dualOfTriangles(toTriangleMesh(m, Dual), {.hole_vertices}) rebuilds m's connectivity.
@@ -35,8 +36,17 @@ Vec3 facePoint(const SimplexMesh& mesh, FaceId f);
 /** \brief Triangulate mesh.
   * \param[in] mesh the simplex mesh
   * \param[in] mode FaceFan or Dual
-  * \param[out] hole_vertices (Dual mode, optional) output vertices that stand for boundary faces */
+  * \param[out] hole_vertices (Dual mode, optional) output vertices that stand for boundary faces
+  * \param[in] omit_faces (FaceFan mode, optional) per face id, nonzero = leave the face out like a hole
+  * \throw InvalidInputError when omit_faces is given in Dual mode or is shorter than faceCapacity() */
 TriangleMesh toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode = TriangulationMode::FaceFan,
-                            std::vector<std::uint32_t>* hole_vertices = nullptr);
+                            std::vector<std::uint32_t>* hole_vertices = nullptr,
+                            const std::vector<std::uint8_t>* omit_faces = nullptr);
+
+/** \brief True when face f is drawn: a live surface face not flagged in omit_faces (may be null). */
+bool isOutputFace(const SimplexMesh& mesh, FaceId f, const std::vector<std::uint8_t>* omit_faces);
+
+/** \brief Per vertex id: 1 when the vertex belongs to at least one output face (isOutputFace()). */
+std::vector<std::uint8_t> outputVertices(const SimplexMesh& mesh, const std::vector<std::uint8_t>* omit_faces);
 
 } // namespace pcl_simplex

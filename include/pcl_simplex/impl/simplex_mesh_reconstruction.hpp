@@ -142,7 +142,7 @@ template <typename PointInT>
 void
 SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& output)
 {
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output);
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output, omittedFaces());
 }
 
 template <typename PointInT>
@@ -151,7 +151,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<Point
                                                            std::vector<pcl::Vertices>& polygons)
 {
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, omittedFaces());
   pcl::PointCloud<pcl::PointXYZ> xyz;
   pcl::fromPCLPointCloud2(mesh.cloud, xyz);
   points.resize(xyz.size());

@@ -1,0 +1,41 @@
+/**
+ * \file missing_data.h
+ * \brief Where the data is missing: the point spacing and the faces with no data nearby.
+ *
+ * A closed model spans the parts of the object no scan saw (the underside of a scanned statue,
+ * the holes between views) with a membrane that has no data to follow. Delingette (1994, §6)
+ * ends the mesh there with end contours; pcl_simplex leaves such faces out of the output: a face
+ * is "away from the data" when no data point lies within a given distance of its face point
+ * (facePoint(), the point that represents the face on the surface).
+ *
+ * Leaving out whole faces of a trivalent mesh never pinches a vertex: two faces around a vertex
+ * always share an edge, so the remaining surface is a manifold with boundary.
+ */
+#pragma once
+
+#include <pcl_simplex/core/closest_point.h>
+#include <pcl_simplex/core/simplex_mesh.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace pcl_simplex {
+
+/** \brief Median distance from a data point to its nearest other data point, over a deterministic
+  *  sample of at most max_samples points (every k-th point).
+  * \return 0 when fewer than 2 points are given or all sampled points coincide with others
+  * \throw InvalidInputError when a point is not finite */
+double medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples = 4000);
+
+/** \brief Flags (indexed by face id, size faceCapacity()) of the live surface faces whose face
+  *  point has no data point within max_distance, in connected regions (faces sharing edges) of at
+  *  least min_region faces. Boundary and dead faces are never flagged.
+  *
+  *  The region size separates missing data from sampling voids: even an unstructured (Poisson)
+  *  sample leaves a few isolated empty spots larger than 3 x its median spacing, one face wide,
+  *  while an unseen part of the object spans many faces.
+  * \throw InvalidInputError when max_distance is not positive and finite */
+std::vector<std::uint8_t> facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data,
+                                            double max_distance, std::size_t min_region = 3);
+
+} // namespace pcl_simplex

@@ -1,0 +1,104 @@
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/missing_data.h>
+#include <pcl_simplex/core/triangulation.h>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <string>
+
+namespace pcl_simplex {
+
+double
+medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples)
+{
+  if (points.size() < 2)
+    return 0.0;
+  for (const Vec3& p : points)
+    if (!isFinite(p))
+      throw InvalidInputError("medianPointSpacing: data point is not finite");
+  namespace bg = boost::geometry;
+  namespace bgi = boost::geometry::index;
+  using Point = bg::model::point<double, 3, bg::cs::cartesian>;
+  using Entry = std::pair<Point, std::size_t>;
+  std::vector<Entry> entries;
+  entries.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    entries.emplace_back(Point(points[i].x, points[i].y, points[i].z), i);
+  const bgi::rtree<Entry, bgi::quadratic<16>> tree(entries.begin(), entries.end());
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, max_samples));
+  std::vector<double> nearest;
+  std::vector<Entry> hit;
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    hit.clear();
+    const Point q(points[i].x, points[i].y, points[i].z);
+    // The nearest other point: duplicates of i count (distance 0), i itself does not.
+    tree.query(bgi::nearest(q, 1) && bgi::satisfies([i](const Entry& e) { return e.second != i; }),
+               std::back_inserter(hit));
+    if (!hit.empty())
+      nearest.push_back(norm(points[hit.front().second] - points[i]));
+  }
+  if (nearest.empty())
+    return 0.0;
+  auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+  std::nth_element(nearest.begin(), mid, nearest.end());
+  return *mid;
+}
+
+std::vector<std::uint8_t>
+facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double max_distance,
+                  std::size_t min_region)
+{
+  if (!std::isfinite(max_distance) || !(max_distance > 0.0))
+    throw InvalidInputError("facesAwayFromData: max distance = " + std::to_string(max_distance) +
+                            ", expected a positive finite distance");
+  std::vector<std::uint8_t> away(mesh.faceCapacity(), 0);
+  std::vector<FaceId> faces;
+  std::vector<Vec3> points;
+  for (FaceId f : mesh.faces())
+    if (!mesh.isBoundary(f)) {
+      faces.push_back(f);
+      points.push_back(facePoint(mesh, f));
+    }
+  std::vector<Vec3> closest(points.size());
+  std::vector<std::uint8_t> found(points.size(), 0);
+  data.closestBatch(points.data(), points.size(), max_distance, closest.data(), found.data());
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    away[faces[k].idx()] = found[k] ? 0 : 1;
+  if (min_region <= 1)
+    return away;
+  // Unflag the connected regions (across edges) of fewer than min_region faces.
+  std::vector<std::uint8_t> seen(mesh.faceCapacity(), 0);
+  std::vector<FaceId> region, stack;
+  for (FaceId seed : faces) {
+    if (!away[seed.idx()] || seen[seed.idx()])
+      continue;
+    region.clear();
+    stack.assign(1, seed);
+    seen[seed.idx()] = 1;
+    while (!stack.empty()) {
+      const FaceId f = stack.back();
+      stack.pop_back();
+      region.push_back(f);
+      const DartId start = mesh.faceDart(f);
+      DartId d = start;
+      do {
+        const FaceId g = mesh.faceOf(mesh.twin(d));
+        if (away[g.idx()] && !seen[g.idx()]) {
+          seen[g.idx()] = 1;
+          stack.push_back(g);
+        }
+        d = mesh.faceNext(d);
+      } while (d != start);
+    }
+    if (region.size() < min_region)
+      for (FaceId f : region)
+        away[f.idx()] = 0;
+  }
+  return away;
+}
+
+} // namespace pcl_simplex

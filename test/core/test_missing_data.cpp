@@ -1,0 +1,129 @@
+#include <pcl_simplex/core/builders.h>
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/missing_data.h>
+#include <pcl_simplex/core/triangulation.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+using namespace pcl_simplex;
+
+namespace {
+
+/** Points on the sphere of radius R at polar angles up to max_polar (a cap seen from +z). */
+std::vector<Vec3>
+sphereCap(double R, double max_polar, int rings, int per_ring)
+{
+  std::vector<Vec3> pts{{0, 0, R}};
+  for (int i = 1; i <= rings; ++i) {
+    const double t = max_polar * i / rings;
+    for (int k = 0; k < per_ring; ++k) {
+      const double a = 2.0 * kPi * k / per_ring;
+      pts.push_back({R * std::sin(t) * std::cos(a), R * std::sin(t) * std::sin(a), R * std::cos(t)});
+    }
+  }
+  return pts;
+}
+
+double
+distanceToSet(const Vec3& p, const std::vector<Vec3>& pts)
+{
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3& q : pts)
+    best = std::min(best, norm(q - p));
+  return best;
+}
+
+} // namespace
+
+TEST(MissingData, SpacingOfAGridIsItsStep)
+{
+  std::vector<Vec3> grid;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 30; ++j)
+      grid.push_back({0.25 * i, 0.25 * j, 1.0});
+  EXPECT_NEAR(medianPointSpacing(grid), 0.25, 1e-12);
+  EXPECT_NEAR(medianPointSpacing(grid, 50), 0.25, 1e-12); // sampled
+}
+
+TEST(MissingData, SpacingEdgeCases)
+{
+  EXPECT_EQ(medianPointSpacing({}), 0.0);
+  EXPECT_EQ(medianPointSpacing({{1, 2, 3}}), 0.0);
+  EXPECT_EQ(medianPointSpacing({{1, 2, 3}, {1, 2, 3}, {1, 2, 3}}), 0.0); // duplicates count
+  EXPECT_NEAR(medianPointSpacing({{0, 0, 0}, {0, 0, 2}}), 2.0, 1e-12);
+  EXPECT_THROW(medianPointSpacing({{0, 0, 0}, {std::nan(""), 0, 0}}), InvalidInputError);
+}
+
+TEST(MissingData, FlagsExactlyTheFacesWithoutNearbyData)
+{
+  const double R = 2.0;
+  const SimplexMesh m = geodesicSphere(8, R);
+  const std::vector<Vec3> data = sphereCap(R, 2.0, 60, 120); // no data below polar angle 2 rad
+  const BruteForceClosestPoint query(data);
+  const double gap = 0.2;
+  const std::vector<std::uint8_t> away = facesAwayFromData(m, query, gap);
+  ASSERT_EQ(away.size(), m.faceCapacity());
+  std::size_t flagged = 0;
+  for (FaceId f : m.faces()) {
+    const double d = distanceToSet(facePoint(m, f), data);
+    if (away[f.idx()]) {
+      ++flagged;
+      EXPECT_GT(d, gap) << "face " << f.idx();
+    }
+    else
+      EXPECT_LE(d, gap) << "face " << f.idx();
+  }
+  EXPECT_GT(flagged, 10u);
+  EXPECT_LT(flagged, m.numFaces() / 2);
+  EXPECT_THROW(facesAwayFromData(m, query, 0.0), InvalidInputError);
+  EXPECT_THROW(facesAwayFromData(m, query, std::nan("")), InvalidInputError);
+}
+
+TEST(MissingData, LeavingOutFacesGivesAManifoldWithOneBoundaryLoop)
+{
+  const double R = 2.0;
+  const SimplexMesh m = geodesicSphere(8, R);
+  const BruteForceClosestPoint query(sphereCap(R, 2.0, 60, 120));
+  const std::vector<std::uint8_t> away = facesAwayFromData(m, query, 0.2);
+  const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, &away);
+  const TriangleMeshCheck c = checkTriangleMesh(t);
+  EXPECT_GT(c.boundary_edges, 0u);
+  EXPECT_EQ(c.non_manifold_edges, 0u);
+  EXPECT_EQ(c.non_manifold_vertices, 0u);
+  EXPECT_EQ(c.inconsistent_edges, 0u);
+  EXPECT_EQ(c.unreferenced_vertices, 0u);
+  // The remaining cap is a disc: V - E + F = 1.
+  std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const auto& tri : t.triangles)
+    for (int k = 0; k < 3; ++k)
+      edges.insert(std::minmax(tri[k], tri[(k + 1) % 3]));
+  EXPECT_EQ(static_cast<long>(t.points.size()) - static_cast<long>(edges.size()) + static_cast<long>(t.triangles.size()), 1);
+  // Without flags nothing changes; flags in Dual mode or too short are rejected.
+  EXPECT_EQ(toTriangleMesh(m).triangles.size(), 2 * m.numEdges());
+  EXPECT_THROW(toTriangleMesh(m, TriangulationMode::Dual, nullptr, &away), InvalidInputError);
+  const std::vector<std::uint8_t> short_flags(3, 0);
+  EXPECT_THROW(toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, &short_flags), InvalidInputError);
+}
+
+TEST(MissingData, IsolatedVoidsStayClosed)
+{
+  const double R = 2.0;
+  const SimplexMesh m = geodesicSphere(8, R);
+  const FaceId hole = *m.faces().begin();
+  const Vec3 c = facePoint(m, hole);
+  std::vector<Vec3> data;
+  for (const Vec3& p : sphereCap(R, kPi, 120, 240))
+    if (norm(p - c) > 0.25)
+      data.push_back(p);
+  const BruteForceClosestPoint query(data);
+  const std::vector<std::uint8_t> single = facesAwayFromData(m, query, 0.2, 1);
+  EXPECT_EQ(single[hole.idx()], 1);
+  EXPECT_LE(std::count(single.begin(), single.end(), 1), 2);
+  const std::vector<std::uint8_t> regions = facesAwayFromData(m, query, 0.2); // min_region 3
+  EXPECT_EQ(std::count(regions.begin(), regions.end(), 1), 0);
+}
