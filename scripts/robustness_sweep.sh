@@ -37,9 +37,12 @@ for input in bunny torus; do
 done
 cases+=("bunny_missing3|$DATA/reconstruction/bun_zipper.ply|3 of 10 scans missing")
 
+# The compare tool's pictures (DIR/*.png) need an X display: a virtual one when there is none.
+xrun=()
+[ -z "${DISPLAY:-}" ] && command -v xvfb-run > /dev/null && xrun=(xvfb-run -a)
 [ "${TABLE_ONLY:-0}" = 1 ] || for c in "${cases[@]}"; do
   IFS='|' read -r name ref label <<< "$c"
-  "$bin/pcl_simplex_compare" "$OUT/$name.pcd" -reference "$ref" -out "$OUT/$name" -methods "$METHODS" \
+  "${xrun[@]}" "$bin/pcl_simplex_compare" "$OUT/$name.pcd" -reference "$ref" -out "$OUT/$name" -methods "$METHODS" \
     -samples "$SAMPLES" > "$OUT/$name.log" 2>&1 || echo "compare failed on $name (see $OUT/$name.log)"
 done
 for c in "${cases[@]}"; do IFS='|' read -r name ref label <<< "$c"; echo "$name|$label"; done > "$OUT/cases.txt"

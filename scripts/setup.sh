@@ -2,7 +2,7 @@
 # Install the Debian 12 packages pcl_simplex needs (idempotent; fast when all are present).
 set -euo pipefail
 packages=(cmake g++ make pkg-config libpcl-dev libflann-dev libeigen3-dev libboost-dev libgtest-dev
-          libbenchmark-dev pcl-tools clang libclang-rt-14-dev bc python3)
+          libbenchmark-dev pcl-tools clang libclang-rt-14-dev bc python3 xvfb xauth)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

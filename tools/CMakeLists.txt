@@ -40,4 +40,5 @@ if(PCL_SIMPLEX_WITH_PCL)
     pcl_simplex_set_warnings(pcl_simplex_fit_echo)
   endif()
 endif()
+include(${PROJECT_SOURCE_DIR}/cmake/targets_render.cmake OPTIONAL) # before compare: it uses pcl_simplex_render
 include(${PROJECT_SOURCE_DIR}/cmake/targets_compare.cmake OPTIONAL)

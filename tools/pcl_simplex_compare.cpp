@@ -18,9 +18,19 @@
  * objects (it is weaker than a minimum-spanning-tree propagation). The simplex method gets the
  * x, y, z only. Normal estimation and spacing are done inside each peer's child, so they are
  * included in that peer's time and memory.
+ *
+ * Pictures (when built with pcl_simplex_render, unless -no_png): DIR/<method>.png and
+ * DIR/side_by_side.png, one camera for all, framing the reference's (else the input's) bounding
+ * box. They are drawn by one more forked child, forked before the evaluation (so, like the
+ * methods, not from a process with an OpenMP pool), which waits for the labels (method and
+ * Chamfer) on a pipe. VTK aborts without an X display: the child checks first, and whatever
+ * happens to it only costs the pictures ("PNG rendering skipped: ..."), never the results.
  */
 #include "io_tool_args.h"
 #include "tool_io.h"
+#ifdef PCL_SIMPLEX_HAVE_RENDER
+#include "render/mesh_render.h"
+#endif
 
 #include <pcl_simplex/eval/evaluate.h>
 #include <pcl_simplex/eval/mesh_loading.h>
@@ -40,11 +50,13 @@
 #include <pcl/surface/marching_cubes_hoppe.h>
 #include <pcl/surface/poisson.h>
 
+#include <poll.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -80,7 +92,7 @@ printHelp(const char* name)
 {
   print_error("Syntax is: %s input.{pcd,ply} <options>\n", name);
   print_info("  Reconstructs the input with several methods and compares them (results.md, results.csv,\n"
-             "  <method>.ply in the output folder).\n");
+             "  <method>.ply and the pictures <method>.png, side_by_side.png in the output folder).\n");
   print_info("  where options are:\n");
   print_info("    -reference ref.ply : reference mesh; without it the distance input points -> mesh is reported\n");
   print_info("    -out DIR           : output folder (default: %s)\n", kDefaultOut);
@@ -89,6 +101,13 @@ printHelp(const char* name)
   print_info("    -depth D           : Poisson octree depth, 1..16 (default: %d)\n", kDefaultDepth);
   print_info("    -samples N         : surface samples per mesh for the metrics (default: %ld)\n", kDefaultSamples);
   print_info("    -threads T         : threads for every method and the metrics, 0 = all cores (default: 0)\n");
+#ifdef PCL_SIMPLEX_HAVE_RENDER
+  print_info("    -no_png            : do not draw DIR/<method>.png and DIR/side_by_side.png (default: draw them;\n"
+             "                         needs an X display, headless: xvfb-run -a %s ...)\n",
+             name);
+#else
+  print_info("    -no_png            : accepted; this build has no PNG rendering (VTK rendering not found)\n");
+#endif
   print_info("  Peers get the input's normals if it has normal_x/y/z, else NormalEstimationOMP (k = %d)\n"
              "  oriented toward the .pcd sensor origin when it is not (0,0,0), else away from the centroid.\n",
              kNormalK);
@@ -100,7 +119,7 @@ printHelp(const char* name)
 }
 
 const std::set<std::string> kValueOptions = {"-reference", "-out", "-methods", "-depth", "-samples", "-threads"};
-const std::set<std::string> kSwitches = {"-h", "--help"};
+const std::set<std::string> kSwitches = {"-h", "--help", "-no_png"};
 
 /** Strict integer option: present without a readable integer value is an error. */
 bool
@@ -567,6 +586,234 @@ csvQuote(const std::string& s)
   return q + "\"";
 }
 
+#ifdef PCL_SIMPLEX_HAVE_RENDER
+namespace rd = pcl_simplex::tools::render;
+
+/** Bounding box of the finite points, VTK order (xmin, xmax, ymin, ymax, zmin, zmax); false if none. */
+bool
+boxOf(const std::vector<ev::Point3>& points, std::array<double, 6>& box)
+{
+  bool any = false;
+  for (const auto& p : points) {
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      continue;
+    for (int k = 0; k < 3; ++k) {
+      box[2 * k] = any ? std::min(box[2 * k], p[k]) : p[k];
+      box[2 * k + 1] = any ? std::max(box[2 * k + 1], p[k]) : p[k];
+    }
+    any = true;
+  }
+  return any;
+}
+
+
+constexpr int kRenderTimeoutSeconds = 600;
+
+/** The picture child: pid, the pipe the parent writes the labels to, the pipe it reports on. */
+struct RenderChild
+{
+  pid_t pid = -1;
+  int labels_fd = -1;
+  int report_fd = -1;
+};
+
+std::string
+readToEnd(int fd)
+{
+  std::string text;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(fd, buf, sizeof(buf));
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  return text;
+}
+
+void
+writeAll(int fd, const std::string& text)
+{
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+/** In the child: waits for one label per method (EOF ends them), then draws DIR/<method>.png for
+ * every method with a mesh and DIR/side_by_side.png (failed methods give empty, labelled panels).
+ * \return exit code: 0 all written, 2 no display, 1 some picture failed. */
+int
+renderPictures(int labels_fd, int report_fd, const std::vector<Result>& results, const std::string& out_dir,
+               const rd::Box& frame)
+{
+  std::vector<std::string> labels;
+  {
+    std::stringstream ss(readToEnd(labels_fd));
+    std::string line;
+    while (std::getline(ss, line))
+      labels.push_back(line);
+  }
+  close(labels_fd);
+  for (std::size_t i = labels.size(); i < results.size(); ++i)
+    labels.push_back(results[i].method);
+  std::string why;
+  if (!rd::displayAvailable(&why)) {
+    writeAll(report_fd, why);
+    return 2;
+  }
+  rd::RenderOptions options;
+  options.frame = frame;
+  std::vector<pcl::PolygonMesh> meshes(results.size());
+  std::vector<bool> have(results.size(), false);
+  std::string report;
+  int code = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].ok)
+      continue;
+    const std::string base = out_dir + "/" + results[i].method;
+    have[i] = pcl_simplex::tools::loadMesh(base + ".ply", meshes[i]);
+    if (!have[i])
+      continue;
+    const rd::RenderResult r = rd::renderMeshToPng(meshes[i], labels[i], options, base + ".png");
+    if (!r.ok) {
+      report += results[i].method + ".png: " + r.message + "; ";
+      code = 1;
+    }
+  }
+  std::vector<rd::Panel> panels;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    panels.push_back(rd::Panel{have[i] ? &meshes[i] : nullptr, labels[i]});
+  const rd::RenderResult r = rd::renderPanelsToPng(panels, options, out_dir + "/side_by_side.png");
+  if (!r.ok) {
+    report += "side_by_side.png: " + r.message;
+    code = 1;
+  }
+  writeAll(report_fd, report);
+  return code;
+}
+
+/** Fork the picture child now (before the evaluation); it waits for finishPictures(). */
+RenderChild
+startPictures(const std::vector<Result>& results, const std::string& out_dir, const rd::Box& frame,
+              std::string& error)
+{
+  RenderChild c;
+  int labels[2], report[2];
+  if (pipe(labels) != 0) {
+    error = "pipe() failed";
+    return c;
+  }
+  if (pipe(report) != 0) {
+    close(labels[0]);
+    close(labels[1]);
+    error = "pipe() failed";
+    return c;
+  }
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    for (int fd : {labels[0], labels[1], report[0], report[1]})
+      close(fd);
+    error = "fork() failed";
+    return c;
+  }
+  if (pid == 0) {
+    close(labels[1]);
+    close(report[0]);
+    int code = 1;
+    try {
+      code = renderPictures(labels[0], report[1], results, out_dir, frame);
+    } catch (...) {
+      writeAll(report[1], "unexpected exception");
+    }
+    close(report[1]);
+    std::fflush(nullptr);
+    _exit(code);
+  }
+  close(labels[0]);
+  close(report[1]);
+  c.pid = pid;
+  c.labels_fd = labels[1];
+  c.report_fd = report[0];
+  return c;
+}
+
+/** Send the labels, wait for the child (at most kRenderTimeoutSeconds, then it is killed).
+ * \return true if every picture was written; message: the child's report or what went wrong. */
+bool
+finishPictures(RenderChild& c, const std::vector<std::string>& labels, std::string& message)
+{
+  std::string text;
+  for (std::string l : labels) {
+    std::replace(l.begin(), l.end(), '\n', ' ');
+    text += l + "\n";
+  }
+  void (*previous)(int) = std::signal(SIGPIPE, SIG_IGN); // the child may be gone already
+  writeAll(c.labels_fd, text);
+  close(c.labels_fd);
+  std::signal(SIGPIPE, previous);
+  c.labels_fd = -1;
+
+  const double deadline = now() + kRenderTimeoutSeconds;
+  bool timed_out = false;
+  std::string report;
+  char buf[4096];
+  for (;;) {
+    const double left = deadline - now();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    struct pollfd p = {c.report_fd, POLLIN, 0};
+    const int ready = poll(&p, 1, static_cast<int>(std::min(left, 1.0) * 1000) + 1);
+    if (ready < 0 && errno == EINTR)
+      continue;
+    if (ready < 0)
+      break;
+    if (ready == 0)
+      continue;
+    const ssize_t n = read(c.report_fd, buf, sizeof(buf));
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      break;
+    report.append(buf, static_cast<std::size_t>(n));
+  }
+  close(c.report_fd);
+  c.report_fd = -1;
+  if (timed_out)
+    kill(c.pid, SIGKILL);
+  int status = 0;
+  while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  c.pid = -1;
+  if (timed_out) {
+    message = "the renderer took more than " + std::to_string(kRenderTimeoutSeconds) + " s and was stopped";
+    return false;
+  }
+  if (WIFSIGNALED(status)) {
+    message = std::string("the renderer died from signal ") + std::to_string(WTERMSIG(status)) + " (" +
+              strsignal(WTERMSIG(status)) + ")" + (report.empty() ? "" : ": " + report);
+    return false;
+  }
+  message = report;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    if (message.empty())
+      message = "the renderer failed (exit code " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+    return false;
+  }
+  return true;
+}
+#endif // PCL_SIMPLEX_HAVE_RENDER
+
 } // namespace
 
 int
@@ -682,6 +929,12 @@ main(int argc, char** argv)
     return 1;
   }
 
+  const bool no_png = find_switch(argc, argv, "-no_png");
+  // Never leave pictures of an earlier run beside the new results.
+  for (const auto& m : methods)
+    fs::remove(out_dir + "/" + m + ".png", ec);
+  fs::remove(out_dir + "/side_by_side.png", ec);
+
   double baseline_mb = 0.0; // largest resident set of the parent at a fork
 
   std::vector<Result> results(methods.size());
@@ -695,6 +948,22 @@ main(int argc, char** argv)
     print_info("  %s, %.2f s, peak %.1f MB%s%s\n", results[i].status.c_str(), results[i].seconds,
                results[i].peak_mb, results[i].note.empty() ? "" : " - ", results[i].note.c_str());
   }
+
+  // Pictures: the child is forked now, before any OpenMP pool exists in this process.
+  std::string pictures_skipped; // why there are no pictures ("" if drawn)
+#ifdef PCL_SIMPLEX_HAVE_RENDER
+  RenderChild pictures;
+  std::array<double, 6> frame = {{-1, 1, -1, 1, -1, 1}};
+  const char* frame_of = with_reference ? "the reference's bounding box" : "the input's bounding box";
+  if (no_png)
+    pictures_skipped = "-no_png";
+  else if (!boxOf(with_reference ? reference.points : input_points, frame))
+    pictures_skipped = "no finite point to frame";
+  else
+    pictures = startPictures(results, out_dir, frame, pictures_skipped);
+#else
+  pictures_skipped = no_png ? "-no_png" : "this build has no PNG rendering (VTK rendering not found)";
+#endif
 
   ev::EvaluationOptions options;
   options.samples = static_cast<std::size_t>(samples);
@@ -731,6 +1000,37 @@ main(int argc, char** argv)
       json.add("cloud_to_mesh", ev::toJson(r.cloud)).add("topology", ev::toJson(r.topology));
     writeAtomically(out_dir + "/" + r.method + ".json", json.str() + "\n");
   }
+
+#ifdef PCL_SIMPLEX_HAVE_RENDER
+  if (pictures.pid > 0) {
+    std::vector<std::string> labels;
+    for (const Result& r : results) {
+      std::string label = r.method;
+      if (!r.ok)
+        label += ": " + r.status.substr(0, 40);
+      else if (with_reference && r.evaluated && r.report.distances.valid)
+        label += "   Chamfer-L1 " + fmt(r.report.distances.chamfer_l1, "%.3g");
+      else if (!with_reference && r.evaluated && r.cloud.valid)
+        label += "   input-to-mesh mean " + fmt(r.cloud.distance.mean, "%.3g");
+      labels.push_back(label);
+    }
+    print_highlight("Rendering ");
+    print_value("%s/<method>.png, side_by_side.png\n", out_dir.c_str());
+    std::string message;
+    if (!finishPictures(pictures, labels, message))
+      pictures_skipped = message;
+  }
+#endif
+  std::vector<std::string> pictures_written;
+  if (pictures_skipped.empty()) {
+    for (const Result& r : results)
+      if (fs::exists(out_dir + "/" + r.method + ".png"))
+        pictures_written.push_back(r.method);
+    if (!fs::exists(out_dir + "/side_by_side.png"))
+      pictures_skipped = "side_by_side.png was not written";
+  }
+  if (!pictures_skipped.empty() && !no_png)
+    print_warn("PNG rendering skipped: %s\n", pictures_skipped.c_str());
 
   const std::vector<std::string> headers =
     with_reference
@@ -795,11 +1095,23 @@ main(int argc, char** argv)
                 "mostly shared libraries).\n",
                 baseline_mb);
   md << buf;
+  if (pictures_skipped.empty()) {
+#ifdef PCL_SIMPLEX_HAVE_RENDER
+    md << "\nPictures (one camera for every method, framing " << frame_of << "):\n\n";
+#endif
+    md << "![all methods side by side](side_by_side.png)\n\n";
+    for (std::size_t i = 0; i < pictures_written.size(); ++i)
+      md << (i ? " " : "") << "![" << pictures_written[i] << "](" << pictures_written[i] << ".png)";
+    md << (pictures_written.empty() ? "" : "\n");
+  }
+  else if (!no_png)
+    md << "\nNo pictures: " << pictures_skipped << "\n";
   if (!writeAtomically(out_dir + "/results.md", md.str()) || !writeAtomically(out_dir + "/results.csv", csv.str())) {
     print_error("Cannot write the results in %s\n", out_dir.c_str());
     return 1;
   }
   std::printf("\n%s", md.str().c_str());
-  print_info("Wrote %s/results.md, %s/results.csv\n", out_dir.c_str(), out_dir.c_str());
+  print_info("Wrote %s/results.md, %s/results.csv%s\n", out_dir.c_str(), out_dir.c_str(),
+             pictures_skipped.empty() ? ", the pictures side_by_side.png and <method>.png" : "");
   return 0;
 }

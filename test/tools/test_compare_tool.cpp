@@ -1,5 +1,7 @@
 // Runs build/bin/pcl_simplex_compare end to end on a synthetic sphere (3,000 points, no normals)
-// against an icosphere reference, plus the argument errors.
+// against an icosphere reference, plus the argument errors. With PNG rendering built in
+// (PCL_SIMPLEX_COMPARE_RENDERS), ctest runs this under xvfb-run when it exists
+// (PCL_SIMPLEX_EXPECT_PNG): the pictures must then be written.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -20,9 +22,9 @@ namespace fs = std::filesystem;
 namespace {
 
 int
-run(const std::string& args, const std::string& log = "/dev/null")
+run(const std::string& args, const std::string& log = "/dev/null", const std::string& env = "")
 {
-  const std::string cmd = std::string(PCL_SIMPLEX_COMPARE_TOOL) + " " + args + " > " + log + " 2>&1";
+  const std::string cmd = env + std::string(PCL_SIMPLEX_COMPARE_TOOL) + " " + args + " > " + log + " 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -34,6 +36,24 @@ readAll(const std::string& path)
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/** Width and height from a PNG's IHDR chunk; false if path is not a PNG. */
+bool
+pngSize(const std::string& path, unsigned& w, unsigned& h)
+{
+  const std::string bytes = readAll(path);
+  if (bytes.size() < 24 || bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || bytes.compare(12, 4, "IHDR") != 0)
+    return false;
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned>(static_cast<unsigned char>(bytes[at])) << 24) |
+           (static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 1])) << 16) |
+           (static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 2])) << 8) |
+           static_cast<unsigned>(static_cast<unsigned char>(bytes[at + 3]));
+  };
+  w = be32(16);
+  h = be32(20);
+  return true;
 }
 
 /** 3,000 Fibonacci points on the unit sphere, ASCII PCD, no normals. */
@@ -171,13 +191,67 @@ TEST_F(CompareTool, AllMethodsOnSphere)
   }
   // The simplex mesh of a sphere is closed.
   EXPECT_NE(rows[0].find(",yes,0,0,1,"), std::string::npos) << rows[0];
+
+#ifdef PCL_SIMPLEX_COMPARE_RENDERS
+  // Pictures: one per method and the four side by side (800 x 800 panels).
+  const std::string md = readAll((fs::path(out) / "results.md").string());
+  const bool drawn = fs::exists(fs::path(out) / "side_by_side.png");
+#ifdef PCL_SIMPLEX_EXPECT_PNG
+  const char* display = std::getenv("DISPLAY"); // set by xvfb-run under ctest
+  if (display != nullptr && *display != '\0') {
+    EXPECT_TRUE(drawn) << readAll(log);
+  }
+#endif
+  if (drawn) {
+    unsigned w = 0, h = 0;
+    ASSERT_TRUE(pngSize((fs::path(out) / "side_by_side.png").string(), w, h));
+    EXPECT_EQ(w, 4u * 800u);
+    EXPECT_EQ(h, 800u);
+    EXPECT_NE(md.find("![all methods side by side](side_by_side.png)"), std::string::npos) << md;
+    for (const char* m : methods) {
+      const std::string png = (fs::path(out) / (std::string(m) + ".png")).string();
+      ASSERT_TRUE(pngSize(png, w, h)) << png;
+      EXPECT_EQ(w, 800u);
+      EXPECT_NE(md.find("![" + std::string(m) + "](" + m + ".png)"), std::string::npos) << md;
+    }
+    for (const auto& e : fs::directory_iterator(out))
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  else {
+    EXPECT_NE(readAll(log).find("PNG rendering skipped: "), std::string::npos) << readAll(log);
+    EXPECT_NE(md.find("No pictures: "), std::string::npos) << md;
+  }
+#endif
 }
+
+#ifdef PCL_SIMPLEX_COMPARE_RENDERS
+TEST_F(CompareTool, NoDisplayOnlySkipsThePictures)
+{
+  const std::string out = (dir_ / "nodisplay").string();
+  const std::string log = (dir_ / "log3.txt").string();
+  ASSERT_EQ(run(cloud_ + " -reference " + reference_ + " -out " + out + " -methods poisson -depth 5 -samples 1000",
+                log, "env -u DISPLAY "),
+            0)
+    << readAll(log);
+  EXPECT_NE(readAll(log).find("PNG rendering skipped: no X display"), std::string::npos) << readAll(log);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "results.csv"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "poisson.ply"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "poisson.png"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "side_by_side.png"));
+  const std::string md = readAll((fs::path(out) / "results.md").string());
+  EXPECT_NE(md.find("No pictures: no X display"), std::string::npos) << md;
+  EXPECT_EQ(md.find("!["), std::string::npos) << md;
+}
+#endif
 
 TEST_F(CompareTool, WithoutReferenceReportsCloudDistance)
 {
   const std::string out = (dir_ / "noref").string();
   const std::string log = (dir_ / "log2.txt").string();
-  ASSERT_EQ(run(cloud_ + " -out " + out + " -methods poisson -depth 6 -samples 1000", log), 0) << readAll(log);
+  ASSERT_EQ(run(cloud_ + " -out " + out + " -methods poisson -depth 6 -samples 1000 -no_png", log), 0) << readAll(log);
+  EXPECT_FALSE(fs::exists(fs::path(out) / "poisson.png"));
+  EXPECT_EQ(readAll((fs::path(out) / "results.md").string()).find("!["), std::string::npos);
+  EXPECT_EQ(readAll(log).find("PNG rendering skipped"), std::string::npos) << readAll(log);
   std::istringstream csv(readAll((fs::path(out) / "results.csv").string()));
   std::string header, row;
   ASSERT_TRUE(std::getline(csv, header));
