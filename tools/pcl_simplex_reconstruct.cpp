@@ -58,6 +58,8 @@ printHelp(const char* name)
   print_info("    -open_missing K      : leave out faces with no data point within K x the median point spacing\n"
              "                           (opens the surface where the data is missing), 0 = closed (default: %g)\n",
              d.open_missing);
+  print_info("    -outliers F          : ignore points whose 8th nearest neighbour is farther than F x the median\n"
+             "                           8th-neighbour distance, 0 = keep all (default: 3)\n");
   print_info("    -sor K               : drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n"
              "                           1 standard deviation), 0 = off (default: 0)\n");
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
@@ -70,7 +72,7 @@ const std::set<std::string> kValueOptions = {"-vertices", "-max_vertices", "-ite
                                              "-damping", "-rigidity", "-min_rigidity", "-distance",
                                              "-initial_distance", "-convergence", "-threads", "-init", "-attraction",
                                              "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor",
-                                             "-open_missing"};
+                                             "-open_missing", "-outliers"};
 const std::set<std::string> kSwitches = {"-polygons", "-quiet", "-h", "--help"};
 
 /** Parse a numeric option strictly: a present option without a readable value is an error. */
@@ -147,10 +149,16 @@ main(int argc, char** argv)
     return 1;
   }
   int neighbors = 8, sor = 0;
-  if (!parseChecked(argc, argv, "-neighbors", neighbors) || !parseChecked(argc, argv, "-sor", sor))
+  double outliers = 3.0;
+  if (!parseChecked(argc, argv, "-neighbors", neighbors) || !parseChecked(argc, argv, "-sor", sor) ||
+      !parseChecked(argc, argv, "-outliers", outliers))
     return 1;
   if (sor < 0 || sor > 1000) {
     print_error("Invalid parameter: sor = %d, expected 0 (off) to 1000\n", sor);
+    return 1;
+  }
+  if (outliers != 0.0 && !(outliers > 1.0 && outliers < 1e6)) {
+    print_error("Invalid parameter: outliers = %g, expected 0 (off) or a factor > 1\n", outliers);
     return 1;
   }
   if (neighbors < 1 || neighbors > 64) {
@@ -191,6 +199,7 @@ main(int argc, char** argv)
   simplex.setParameters(p);
   simplex.setOutputPolygons(find_switch(argc, argv, "-polygons"));
   simplex.setNeighbors(neighbors);
+  simplex.setOutlierFactor(outliers);
   std::string init;
   if (parse_argument(argc, argv, "-init", init) >= 0) {
     pcl::PolygonMesh init_mesh;
@@ -258,6 +267,8 @@ main(int argc, char** argv)
              static_cast<std::size_t>(mesh.cloud.width) * mesh.cloud.height, mesh.polygons.size());
   print_info("  iterations %d over %d levels, %d refinement passes (%zu faces split), vertex-to-data distance mean %g, max %g\n",
              r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.mean_distance, r.max_distance);
+  if (simplex.getRemovedOutliers() > 0)
+    print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), outliers);
   if (r.num_omitted_faces > 0)
     print_info("  %zu faces left out: no data within %g x the point spacing %g (-open_missing 0 keeps it closed)\n",
                r.num_omitted_faces, p.open_missing, r.point_spacing);

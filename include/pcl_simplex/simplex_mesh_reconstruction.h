@@ -90,6 +90,12 @@ public:
     *  closest point, as in the paper). Only with the default search (no setSearchMethod). */
   inline void setNeighbors(int k) { neighbors_ = k; }
   inline int getNeighbors() const { return neighbors_; }
+  /** \brief Ignore isolated points: those whose 8th nearest neighbour is farther than factor x the
+    *  median 8th-neighbour distance (pcl_simplex/core/outliers.h); 0 keeps every point (default 3). */
+  inline void setOutlierFactor(double factor) { outlier_factor_ = factor; }
+  inline double getOutlierFactor() const { return outlier_factor_; }
+  /** \brief Points ignored as isolated by the last reconstruction. */
+  inline std::size_t getRemovedOutliers() const { return removed_outliers_; }
   /** \brief Metric-parameter adaptation gain gamma (paper §4.1, 0.03-0.25), 0 = off (default 0.06). */
   inline void setGamma(double g) { params_.gamma = g; }
   inline double getGamma() const { return params_.gamma; }
@@ -153,6 +159,8 @@ private:
   pcl_simplex::ReconstructionParams params_;
   bool output_polygons_ = false;
   int neighbors_ = 8;
+  double outlier_factor_ = 3.0;
+  std::size_t removed_outliers_ = 0;
   std::shared_ptr<pcl_simplex::SimplexMesh> initial_;
   std::shared_ptr<const pcl_simplex::ClosestPointQuery> query_;
   ProgressCallback progress_;

@@ -11,6 +11,7 @@ add_library(pcl_simplex_core
   subdivision.cpp
   reconstruction.cpp
   missing_data.cpp
+  outliers.cpp
   topology_operators.cpp
   adaptation.cpp
 )

@@ -106,6 +106,35 @@ TEST(SimplexMeshReconstruction, OpensTheSurfaceWhereDataIsMissing)
   EXPECT_TRUE(pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(closed_mesh)).isClosedManifold());
 }
 
+TEST(SimplexMeshReconstruction, IgnoresScatteredOutliers)
+{
+  const float R = 0.5f;
+  auto cloud = sphereCloud<pcl::PointXYZ>(5000, R);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1.1f * R, 1.1f * R);
+  std::size_t scattered = 0;
+  while (scattered < 250) { // 5 % uniform outliers in the box, more than 0.3 R off the surface
+    pcl::PointXYZ p(u(rng), u(rng), u(rng));
+    if (std::abs(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - R) < 0.3f * R)
+      continue;
+    cloud->push_back(p);
+    ++scattered;
+  }
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  EXPECT_GE(s.getRemovedOutliers(), 240u);
+  EXPECT_LE(s.getRemovedOutliers(), 255u);
+  for (const auto& p : verticesOf(mesh))
+    ASSERT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), R, 0.03 * R);
+  s.setOutlierFactor(0.5); // neither off nor > 1
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+}
+
 TEST(SimplexMeshReconstruction, PolygonOutputAndCloudOverload)
 {
   auto cloud = sphereCloud<pcl::PointXYZ>(2000, 1.0f);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/outliers.h>
 #include <pcl_simplex/flann_closest_point.h>
 #include <pcl_simplex/mesh_conversion.h>
 #include <pcl_simplex/search_closest_point.h>
@@ -59,6 +60,27 @@ SimplexMeshReconstruction<PointInT>::fit()
       continue;
     finite->push_back(i);
     points.push_back({p.x, p.y, p.z});
+  }
+  removed_outliers_ = 0;
+  if (outlier_factor_ != 0.0) {
+    if (!(outlier_factor_ > 1.0) || !std::isfinite(outlier_factor_)) {
+      PCL_ERROR("[pcl::%s::reconstruct] Invalid parameter: outlier factor = %g, expected 0 (off) or > 1.\n",
+                getClassName().c_str(), outlier_factor_);
+      return false;
+    }
+    const std::vector<std::uint8_t> isolated = pcl_simplex::findIsolatedPoints(points, 8, outlier_factor_);
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (!isolated[k]) {
+        points[kept] = points[k];
+        (*finite)[kept] = (*finite)[k];
+        ++kept;
+      }
+    removed_outliers_ = points.size() - kept;
+    points.resize(kept);
+    finite->resize(kept);
+    if (removed_outliers_ > 0)
+      PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(), removed_outliers_);
   }
   if (points.size() < 4) {
     PCL_ERROR("[pcl::%s::reconstruct] Only %zu finite input points; at least 4 are needed.\n", getClassName().c_str(),

@@ -1,0 +1,59 @@
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/outliers.h>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
+#include <algorithm>
+#include <iterator>
+#include <string>
+
+namespace pcl_simplex {
+
+std::vector<std::uint8_t>
+findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor)
+{
+  if (k < 1 || k > 64)
+    throw InvalidInputError("isolated points: k = " + std::to_string(k) + ", expected 1 to 64");
+  detail::requireInRange(factor, 1.0, 1e6, true, "isolated-point factor");
+  std::vector<std::uint8_t> isolated(points.size(), 0);
+  if (points.size() <= static_cast<std::size_t>(k))
+    return isolated;
+  for (const Vec3& p : points)
+    if (!isFinite(p))
+      throw InvalidInputError("isolated points: data point is not finite");
+  namespace bg = boost::geometry;
+  namespace bgi = boost::geometry::index;
+  using Point = bg::model::point<double, 3, bg::cs::cartesian>;
+  using Entry = std::pair<Point, std::size_t>;
+  std::vector<Entry> entries;
+  entries.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    entries.emplace_back(Point(points[i].x, points[i].y, points[i].z), i);
+  const bgi::rtree<Entry, bgi::quadratic<16>> tree(entries.begin(), entries.end());
+  const long n = static_cast<long>(points.size());
+  std::vector<double> kth(points.size(), 0.0);
+#pragma omp parallel
+  {
+    std::vector<Entry> hit;
+#pragma omp for schedule(dynamic, 1024)
+    for (long i = 0; i < n; ++i) {
+      hit.clear();
+      const Vec3& p = points[static_cast<std::size_t>(i)];
+      tree.query(bgi::nearest(Point(p.x, p.y, p.z), static_cast<unsigned>(k + 1)), std::back_inserter(hit));
+      double far = 0.0; // the query returns the point itself among its k + 1 nearest
+      for (const Entry& e : hit)
+        far = std::max(far, norm(points[e.second] - p));
+      kth[static_cast<std::size_t>(i)] = far;
+    }
+  }
+  std::vector<double> sorted = kth;
+  auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), mid, sorted.end());
+  const double limit = factor * *mid;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    isolated[i] = kth[i] > limit ? 1 : 0;
+  return isolated;
+}
+
+} // namespace pcl_simplex
