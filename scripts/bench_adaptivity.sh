@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Adaptivity on the bunny benchmark input (issue 4): non-adaptive uniform levels against
 # adaptation (gamma) + refinement at the same final vertex count, and the fit within 10,000
-# vertices. Writes out/bench/adaptivity.md.
+# vertices; paper Figure 2 (metric adaptation on a cube) with its picture. Writes
+# out/bench/adaptivity.md and out/bench/figure2_cube.{md,png} (copied to bench/results/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DATA=${DATA:-../shared/data/stanford_bunny}
@@ -13,9 +14,11 @@ bin=build/bin
 ref="$DATA/reconstruction/bun_zipper.ply"
 run() { # name file options...
   local name=$1 file=$2; shift 2
-  "$bin/pcl_simplex_reconstruct" "$OUT/bunny_36k.pcd" "$OUT/$file.ply" -quiet "$@" > /dev/null
+  local vertices
+  vertices=$("$bin/pcl_simplex_reconstruct" "$OUT/bunny_36k.pcd" "$OUT/$file.ply" -quiet "$@" |
+    sed -n 's/.*: \([0-9]*\) simplex vertices.*/\1/p')
   "$bin/pcl_simplex_evaluate" "$OUT/$file.ply" "$ref" -json -no_selfint > "$OUT/$file.json" 2> /dev/null
-  echo "$name|$*|$OUT/$file.json"
+  echo "$name|$*|$OUT/$file.json|$vertices"
 }
 {
   run "uniform levels, no adaptation" uniform_15680 -vertices 980 -gamma 0 -refine 0
@@ -28,10 +31,9 @@ out = sys.argv[1]
 lines = ["| run | options | simplex vertices | Chamfer-L1 | HD95 |", "|---|---|---|---|---|"]
 chamfer = {}
 for row in open(f"{out}/adaptivity.runs"):
-    name, opts, f = row.strip().split("|")
+    name, opts, f, vertices = row.strip().split("|")
     j = json.load(open(f))
-    t = j["topology"]
-    simplex_vertices = t["faces"] // 3  # fan triangulation: 2 E = 3 V triangles
+    simplex_vertices = int(vertices)
     chamfer[opts] = j["chamfer_l1"]
     lines.append("| %s | `%s` | %d | %.3e | %.3e |" % (name, opts, simplex_vertices, j["chamfer_l1"], j["hd95"]))
 keys = list(chamfer)
@@ -40,3 +42,15 @@ lines.append("adaptive / uniform Chamfer-L1 at the same vertex count: %.2f" % (c
 open(f"{out}/adaptivity.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY
+
+# Paper Figure 2: points on a cube, gamma 0 / 0.15 / 0.20; density ratio table and a picture.
+"$bin/pcl_simplex_figure2_cube" -out "$OUT" | tee "$OUT/figure2_cube.md"
+xrun=()
+[ -z "${DISPLAY:-}" ] && command -v xvfb-run > /dev/null && xrun=(xvfb-run -a)
+if [ -x "$bin/pcl_simplex_render" ] && "${xrun[@]}" "$bin/pcl_simplex_render" "$OUT/cube_gamma_0.00.ply" \
+    "$OUT/cube_gamma_0.15.ply" "$OUT/cube_gamma_0.20.ply" -o "$OUT/figure2_cube.png" -edges -size 600,600 \
+    -view 1,0.8,1.2 -labels "gamma 0,gamma 0.15,gamma 0.20" > /dev/null; then
+  mkdir -p bench/results && cp "$OUT/figure2_cube.png" bench/results/figure2_cube.png
+else
+  echo "figure2_cube.png not rendered (pcl_simplex_render needs an X display or xvfb-run)"
+fi

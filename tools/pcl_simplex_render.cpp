@@ -40,6 +40,7 @@ printHelp(const char* name)
              d.view[0], d.view[1], d.view[2]);
   print_info("    -up x,y,z            : camera up direction (default: %g,%g,%g)\n", d.up[0], d.up[1], d.up[2]);
   print_info("    -box x0,x1,y0,y1,z0,z1 : frame this box instead of the meshes' bounding boxes (default: off)\n");
+  print_info("    -edges               : draw the polygon edges (default: off)\n");
   print_info("    -ortho               : orthographic projection (default: off, perspective, %g degrees)\n",
              d.view_angle);
   print_info("  Needs an X display with GLX (Debian's VTK renders through GLX only); headless, run it as\n"
@@ -90,7 +91,7 @@ main(int argc, char** argv)
   print_info("Render meshes to a PNG picture. For more information, use: %s -h\n", argv[0]);
   std::vector<std::string> files;
   std::string error;
-  if (!pcl_simplex::tools::splitArguments(argc, argv, {"-h", "--help", "-no_labels", "-ortho"},
+  if (!pcl_simplex::tools::splitArguments(argc, argv, {"-h", "--help", "-no_labels", "-ortho", "-edges"},
                                           {"-o", "-labels", "-size", "-view", "-up", "-box"}, files, error)) {
     print_error("%s\n", error.c_str());
     return kExitError;
@@ -143,6 +144,7 @@ main(int argc, char** argv)
     options.frame = render::Box{{v[0], v[1], v[2], v[3], v[4], v[5]}};
   }
   options.parallel = find_switch(argc, argv, "-ortho");
+  options.edges = find_switch(argc, argv, "-edges");
 
   std::vector<std::string> labels;
   for (const auto& f : files)

@@ -272,6 +272,10 @@ makeRenderer(const RenderOptions& o, const Camera& cam, const pcl::PolygonMesh* 
     p->SetSpecular(0.1);
     p->SetSpecularPower(20.0);
     p->SetInterpolationToPhong();
+    if (o.edges) {
+      p->EdgeVisibilityOn();
+      p->SetEdgeColor(0.25, 0.25, 0.3);
+    }
     renderer->AddActor(actor);
   }
 

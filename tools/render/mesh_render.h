@@ -47,6 +47,7 @@ struct RenderOptions
   Vec3 background = {{1.0, 1.0, 1.0}};
   int font_size = 0;        ///< label size in pixels; 0 = height / 28 (at least 12)
   bool antialias = true;    ///< multisampling when the OpenGL implementation offers it
+  bool edges = false;       ///< draw the polygon edges (shows the vertex density)
 };
 
 /** \brief The camera shared by every panel (world coordinates). */
