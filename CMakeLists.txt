@@ -56,16 +56,15 @@ if(PCL_SIMPLEX_WITH_PCL)
   # Only common/kdtree/search are exported to consumers (no VTK for them); surface/io are
   # needed by the adapter header (SurfaceReconstruction) and the tools.
   find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search surface io features filters)
+  # Mesh evaluation (PCL-free metrics, their PCL readers and tool); the adapter uses its
+  # self-intersection search to untangle fits.
+  include(cmake/targets_eval.cmake)
   add_subdirectory(src/pcl)
   # Optional component fragments (each owns its own sources and tests).
   option(PCL_SIMPLEX_WITH_IO "Build the range-data readers and tools (Cyberware, scan merging)" ON)
-  option(PCL_SIMPLEX_WITH_EVAL "Build the mesh evaluation library and tool" ON)
   if(PCL_SIMPLEX_WITH_IO)
     include(cmake/targets_io.cmake OPTIONAL)
     include(cmake/targets_organized.cmake OPTIONAL)
-  endif()
-  if(PCL_SIMPLEX_WITH_EVAL)
-    include(cmake/targets_eval.cmake OPTIONAL)
   endif()
 endif()
 

@@ -18,7 +18,7 @@ gtest_discover_tests(test_core DISCOVERY_TIMEOUT 120)
 
 if(PCL_SIMPLEX_WITH_PCL)
   # The adapter: the only test TU that pays for PCL's headers.
-  add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp)
+  add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp pcl/test_untangle.cpp)
   target_link_libraries(test_pcl_adapter PRIVATE pcl_simplex pcl_search GTest::gtest_main)
   pcl_simplex_set_warnings(test_pcl_adapter)
   gtest_discover_tests(test_pcl_adapter TEST_PREFIX "pcl." DISCOVERY_TIMEOUT 120)

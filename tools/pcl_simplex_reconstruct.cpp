@@ -51,6 +51,11 @@ printHelp(const char* name)
   print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
              d.data_attraction);
   print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point (default: 8)\n");
+  print_info("    -attraction_max_edge E : the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
+             "                           median point spacing, 0 = every level (default: %g)\n",
+             d.attraction_max_edge);
+  print_info("    -untangle N          : passes of self-intersection removal after the fit, 0 = off (default: %d)\n",
+             d.untangle_passes);
   print_info("    -gamma G             : metric-parameter adaptation gain, 0 = off (default: %g)\n", d.gamma);
   print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adapt_every);
   print_info("    -refine T            : refinement threshold, fraction of the initial mean face area, 0 = off (default: %g)\n",
@@ -72,7 +77,8 @@ const std::set<std::string> kValueOptions = {"-vertices", "-max_vertices", "-ite
                                              "-damping", "-rigidity", "-min_rigidity", "-distance",
                                              "-initial_distance", "-convergence", "-threads", "-init", "-attraction",
                                              "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor",
-                                             "-open_missing", "-outliers"};
+                                             "-open_missing", "-outliers", "-untangle",
+                                             "-attraction_max_edge"};
 const std::set<std::string> kSwitches = {"-polygons", "-quiet", "-h", "--help"};
 
 /** Parse a numeric option strictly: a present option without a readable value is an error. */
@@ -138,7 +144,9 @@ main(int argc, char** argv)
       !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
       !parseChecked(argc, argv, "-attraction", p.data_attraction) || !parseChecked(argc, argv, "-gamma", p.gamma) ||
       !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine) ||
-      !parseChecked(argc, argv, "-open_missing", p.open_missing))
+      !parseChecked(argc, argv, "-open_missing", p.open_missing) ||
+      !parseChecked(argc, argv, "-untangle", p.untangle_passes) ||
+      !parseChecked(argc, argv, "-attraction_max_edge", p.attraction_max_edge))
     return 1;
   if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
     p.min_rigidity = p.rigidity;
@@ -267,6 +275,9 @@ main(int argc, char** argv)
              static_cast<std::size_t>(mesh.cloud.width) * mesh.cloud.height, mesh.polygons.size());
   print_info("  iterations %d over %d levels, %d refinement passes (%zu faces split), vertex-to-data distance mean %g, max %g\n",
              r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.mean_distance, r.max_distance);
+  if (r.untangled.initial_triangles > 0)
+    print_info("  self-intersecting triangles: %zu, after %d untangle passes %zu\n", r.untangled.initial_triangles,
+               r.untangled.passes, r.untangled.final_triangles);
   if (simplex.getRemovedOutliers() > 0)
     print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), outliers);
   if (r.num_omitted_faces > 0)

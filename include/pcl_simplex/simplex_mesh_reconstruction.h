@@ -109,6 +109,9 @@ public:
     *  surface where the data is missing (paper's end contours); 0 = closed surface (default 3). */
   inline void setOpenMissing(double k) { params_.open_missing = k; }
   inline double getOpenMissing() const { return params_.open_missing; }
+  /** \brief Passes of self-intersection removal after the fit (pcl_simplex/core/untangle.h), 0 = off (default 8). */
+  inline void setUntanglePasses(int n) { params_.untangle_passes = n; }
+  inline int getUntanglePasses() const { return params_.untangle_passes; }
   /** \brief OpenMP threads, 0 = default (default 0). */
   inline void setNumberOfThreads(int n) { params_.threads = n; }
   inline int getNumberOfThreads() const { return params_.threads; }

@@ -18,6 +18,9 @@ using detail::requireInRange;
 constexpr std::uint8_t kNoContour = 255;
 constexpr double kMaxFootRatio = 0.95; // d / r used in the reference height
 constexpr double kMaxStepOverReferenceEdge = 2.0;
+/** A vertex's closest data point is looked up again once it moved by this fraction of the mean
+  * edge length since its last lookup. */
+constexpr double kRequeryFraction = 0.05;
 
 } // namespace
 
@@ -148,6 +151,7 @@ Deformer::meshChanged()
   reverse_count_.assign(n, 0);
   target_.assign(n, Vec3{0, 0, 0});
   found_.assign(n, 0);
+  closest_valid_ = false;
   assigned_step_ = -1;
   contour_slot_.assign(n, kNoContour);
   for (VertexId v : mesh_.vertices())
@@ -275,6 +279,40 @@ Deformer::computeReverseAttraction()
   }
 }
 
+void
+Deformer::updateClosestPoints(double radius)
+{
+  const auto& pos = mesh_.positions();
+  const std::size_t n = mesh_.vertexCapacity();
+  if (!closest_valid_ || queried_at_.size() != n || radius != closest_radius_) {
+    data_->closestBatch(pos.data(), n, radius, target_.data(), found_.data());
+    queried_at_ = pos;
+    closest_valid_ = true;
+    closest_radius_ = radius;
+    return;
+  }
+  const double tol = kRequeryFraction * reference_edge_;
+  requery_.clear();
+  for (std::size_t v = 0; v < n; ++v)
+    if (mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))) && squaredNorm(pos[v] - queried_at_[v]) > tol * tol)
+      requery_.push_back(static_cast<std::uint32_t>(v));
+  if (requery_.empty())
+    return;
+  const std::size_t m = requery_.size();
+  requery_pos_.resize(m);
+  requery_target_.resize(m);
+  requery_found_.resize(m);
+  for (std::size_t k = 0; k < m; ++k)
+    requery_pos_[k] = pos[requery_[k]];
+  data_->closestBatch(requery_pos_.data(), m, radius, requery_target_.data(), requery_found_.data());
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::uint32_t v = requery_[k];
+    target_[v] = requery_target_[k];
+    found_[v] = requery_found_[k];
+    queried_at_[v] = requery_pos_[k];
+  }
+}
+
 StepReport
 Deformer::step()
 {
@@ -289,7 +327,7 @@ Deformer::step()
   const double D = params_.distance;
   const double search_radius = params_.cutoff * D;
   if (use_data)
-    data_->closestBatch(pos.data(), static_cast<std::size_t>(n), search_radius, target_.data(), found_.data());
+    updateClosestPoints(search_radius);
   const bool use_reverse = use_data && data_points_ != nullptr && params_.data_attraction > 0.0;
   if (use_reverse)
     computeReverseAttraction();

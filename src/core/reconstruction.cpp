@@ -84,6 +84,9 @@ ReconstructionParams::validate() const
   if (refine_iterations < 1)
     throw InvalidInputError("refine iterations = " + std::to_string(refine_iterations) + ", expected >= 1");
   detail::requireInRange(open_missing, 0.0, 1000.0, false, "open missing");
+  detail::requireInRange(attraction_max_edge, 0.0, 1e6, false, "attraction max edge");
+  if (untangle_passes < 0 || untangle_passes > 100)
+    throw InvalidInputError("untangle passes = " + std::to_string(untangle_passes) + ", expected 0 to 100");
   if (threads < 0 || threads > 1024)
     throw InvalidInputError("threads = " + std::to_string(threads) + ", expected 0 (default) to 1024");
   DeformationParams d;
@@ -125,7 +128,8 @@ enclosingSphere(const std::vector<Vec3>& points, int vertices)
 
 ReconstructionResult
 reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& query, const ReconstructionParams& params,
-                   const SimplexMesh* initial, const ProgressCallback& progress)
+                   const SimplexMesh* initial, const ProgressCallback& progress,
+                   const IntersectionFinder* intersections)
 {
   params.validate();
   if (points.size() < 4)
@@ -138,16 +142,19 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
 
   ReconstructionResult result;
   if (initial) {
-    if (!initial->isClosed() && params.max_vertices >= 4 * static_cast<int>(initial->numVertices()))
+    if (!initial->isClosed() && params.max_vertices >= 8 * static_cast<int>(initial->numVertices()))
       throw InvalidInputError("the initial mesh is open; refinement levels need a closed mesh (set max vertices "
-                              "below 4x its vertex count)");
+                              "below 8x its vertex count)");
     result.mesh = *initial;
   }
   else
     result.mesh = enclosingSphere(points, params.initial_vertices);
 
   int levels = 1;
-  for (std::size_t v = result.mesh.numVertices(); 4 * v <= static_cast<std::size_t>(params.max_vertices); v *= 4)
+  // Uniform 4x levels while they stay within half the vertex budget: at least half of it goes to
+  // adaptive refinement, where the fit needs it (bunny at 10,000 vertices: Chamfer-L1 9.5e-4 with
+  // uniform levels up to 8,000, 4.8e-4 when refinement starts from 2,000).
+  for (std::size_t v = result.mesh.numVertices(); 8 * v <= static_cast<std::size_t>(params.max_vertices); v *= 4)
     ++levels;
   result.levels = levels;
 
@@ -221,13 +228,27 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     }
     return true;
   };
+  // The mesh's mean edge length in units of the point spacing (for attraction_max_edge).
+  const double spacing = medianPointSpacing(points);
+  auto coarseForThePull = [&]() {
+    if (!(params.attraction_max_edge > 0.0) || !(spacing > 0.0))
+      return false;
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (VertexId v : result.mesh.vertices())
+      for (int i = 0; i < 3; ++i) {
+        sum += norm(result.mesh.position(v) - result.mesh.position(result.mesh.neighbor(v, i)));
+        ++count;
+      }
+    return count > 0 && sum / static_cast<double>(count) > params.attraction_max_edge * spacing;
+  };
   auto makeParams = [&](const Run& run) {
     DeformationParams dp;
     dp.alpha = params.alpha;
     dp.beta = params.beta;
     dp.damping = params.damping;
     dp.constraint = params.constraint;
-    dp.data_attraction = params.data_attraction;
+    dp.data_attraction = coarseForThePull() ? 0.0 : params.data_attraction;
     dp.rigidity = run.rigidity;
     dp.distance = run.distance;
     return dp;
@@ -289,8 +310,13 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
         result.cancelled = true;
     }
   }
+  if (intersections && params.untangle_passes > 0 && !result.cancelled && !runs.empty()) {
+    UntangleParams up;
+    up.passes = params.untangle_passes;
+    result.untangled = untangle(result.mesh, *intersections, up);
+  }
   result.iterations = total;
-  result.point_spacing = medianPointSpacing(points);
+  result.point_spacing = spacing;
   if (params.open_missing > 0.0 && result.point_spacing > 0.0 && !result.cancelled) {
     result.omitted_faces = facesAwayFromData(result.mesh, query, params.open_missing * result.point_spacing);
     result.num_omitted_faces =

@@ -95,8 +95,10 @@ countSelfIntersections(const Mesh& mesh, double relative_tolerance, int threads,
     if (areas[t] > 1e-12 * largest)
       valid.push_back(static_cast<std::uint32_t>(t));
   result.skipped_degenerate = n - valid.size();
-  if (valid.size() < 2)
+  if (valid.size() < 2) {
+    result.involved.assign(n, 0);
     return result;
+  }
 
   TriangleBvh bvh;
   bvh.build(mesh, valid);
@@ -159,6 +161,7 @@ countSelfIntersections(const Mesh& mesh, double relative_tolerance, int threads,
   }
   for (std::uint8_t f : involved)
     result.triangles += f;
+  result.involved = std::move(involved);
   const std::size_t keep = std::min(max_examples, all.size());
   std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep), all.end());
   result.examples.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep));

@@ -120,7 +120,11 @@ public:
   void setParams(const DeformationParams& params);
   const DeformationParams& params() const { return params_; }
   /** \brief Data to attract to (nullptr: no external force). Not owned. */
-  void setData(const ClosestPointQuery* data) { data_ = data; }
+  void setData(const ClosestPointQuery* data)
+  {
+    data_ = data;
+    closest_valid_ = false;
+  }
   /** \brief Data points for the reverse attraction (DeformationParams::data_attraction). Not owned. */
   void setDataPoints(const std::vector<Vec3>* points) { data_points_ = points; assigned_step_ = -1; }
   /** \brief Call after a topology change of the mesh (refreshes neighbourhoods and buffers; the
@@ -144,6 +148,7 @@ public:
 private:
   void computeTargetCurvature();
   void computeReverseAttraction();
+  void updateClosestPoints(double radius);
   SimplexMesh& mesh_;
   DeformationState& state_;
   DeformationParams params_;
@@ -155,6 +160,14 @@ private:
   std::vector<Vec3> reverse_tmp_;
   std::vector<Vec3> target_;               ///< closest data point of each vertex
   std::vector<std::uint8_t> found_;
+  // Closest points are re-queried only for vertices that moved by more than a small fraction of
+  // the edge length since their last query (near convergence, few do).
+  bool closest_valid_ = false;
+  double closest_radius_ = 0.0;
+  std::vector<Vec3> queried_at_;           ///< position of each vertex at its last query
+  std::vector<std::uint32_t> requery_;     ///< vertices to query at this step
+  std::vector<Vec3> requery_pos_, requery_target_;
+  std::vector<std::uint8_t> requery_found_;
   long steps_ = 0;
   long assigned_step_ = -1;
   Neighborhoods neighborhoods_;
@@ -163,6 +176,7 @@ private:
   std::vector<Vec3> internal_, external_, next_;
   std::vector<double> data_distance_;
   std::vector<std::uint8_t> contour_slot_; ///< 255, or the slot i whose face (i, i+1) is a hole
+
   double reference_edge_ = 0.0;            ///< mean edge length when the mesh was last set
 };
 

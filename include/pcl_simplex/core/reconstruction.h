@@ -15,6 +15,7 @@
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/simplex_mesh.h>
+#include <pcl_simplex/core/untangle.h>
 
 #include <functional>
 #include <vector>
@@ -26,8 +27,8 @@ struct ReconstructionParams
 {
   /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), >= 20. */
   int initial_vertices = 500;
-  /** \brief Upper bound on the final vertex count: uniform levels while 4 V <= max_vertices, then
-    *  adaptive refinement up to max_vertices. */
+  /** \brief Upper bound on the final vertex count: uniform levels while 4 V <= max_vertices / 2,
+    *  then adaptive refinement up to max_vertices. */
   int max_vertices = 20000;
   /** \brief Iteration cap of each level, >= 1. */
   int iterations = 200;
@@ -49,6 +50,14 @@ struct ReconstructionParams
   double convergence = 2e-3;
   /** \brief Weight of the reverse (data-to-mesh) attraction, [0, 10]; 0 = the paper's force alone. */
   double data_attraction = 1.0;
+  /** \brief The data-to-mesh pull (data_attraction) acts only on levels whose mean edge length is
+    *  at most this multiple of the data's median point spacing; coarser levels use the paper's
+    *  vertex-to-data force alone. Pulled toward data in a gap narrower than its faces (under the
+    *  bunny's ears), a coarse mesh is pushed in from several sides and crosses itself, and every
+    *  finer level inherits the crossing. 0 = the pull acts on every level. */
+  double attraction_max_edge = 5.0;
+  /** \brief Passes of untangle() after the fit when an IntersectionFinder is given, [0, 100]; 0 = off. */
+  int untangle_passes = 8;
   /** \brief Metric-parameter adaptation gain gamma (paper §4.1: 0.03-0.25), applied in stage 2
     *  every adapt_every iterations; 0 turns adaptation off. */
   double gamma = 0.06;
@@ -105,6 +114,7 @@ struct ReconstructionResult
     *  when the surface is kept closed. Pass to toTriangleMesh() / toPolygonMesh(). */
   std::vector<std::uint8_t> omitted_faces;
   std::size_t num_omitted_faces = 0;
+  UntangleReport untangled;  ///< self-intersections before and after untangle()
 };
 
 /** \brief Axis-aligned bounds of a point set. */
@@ -127,9 +137,12 @@ SimplexMesh enclosingSphere(const std::vector<Vec3>& points, int vertices);
   * \param[in] params schedule and force parameters
   * \param[in] initial optional closed initial mesh (default: enclosingSphere)
   * \param[in] progress optional callback; returning false cancels
+  * \param[in] intersections optional crossing-triangle search; with it, the fit ends with
+  *            untangle() (ReconstructionParams::untangle_passes)
   * \throw InvalidInputError for bad data or parameters; NumericalError if the solver breaks down */
 ReconstructionResult reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& query,
                                         const ReconstructionParams& params, const SimplexMesh* initial = nullptr,
-                                        const ProgressCallback& progress = {});
+                                        const ProgressCallback& progress = {},
+                                        const IntersectionFinder* intersections = nullptr);
 
 } // namespace pcl_simplex

@@ -38,6 +38,7 @@ struct SelfIntersections
   std::size_t triangles = 0; ///< triangles involved in at least one pair
   std::size_t skipped_degenerate = 0; ///< triangles left out (repeated index or zero area)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> examples; ///< the first pairs (i < j)
+  std::vector<std::uint8_t> involved; ///< per triangle: 1 when it belongs to an intersecting pair
 };
 
 /** \brief True if triangles i and j of mesh intersect by the rule above (absolute eps). */

@@ -3,6 +3,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/outliers.h>
 #include <pcl_simplex/flann_closest_point.h>
+#include <pcl_simplex/intersection_finder.h>
 #include <pcl_simplex/mesh_conversion.h>
 #include <pcl_simplex/search_closest_point.h>
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
@@ -109,7 +110,8 @@ SimplexMeshReconstruction<PointInT>::fit()
     pcl_simplex::ProgressCallback cb;
     if (progress_)
       cb = [this](const pcl_simplex::ProgressInfo& info) { return progress_(info.iteration, info.stage, info.residual); };
-    result_ = pcl_simplex::reconstructSurface(points, active, params_, initial_.get(), cb);
+    const std::unique_ptr<pcl_simplex::IntersectionFinder> finder = pcl_simplex::makeIntersectionFinder(params_.threads);
+    result_ = pcl_simplex::reconstructSurface(points, active, params_, initial_.get(), cb, finder.get());
   } catch (const std::exception& e) {
     PCL_ERROR("[pcl::%s::reconstruct] %s\n", getClassName().c_str(), e.what());
     result_ = {};

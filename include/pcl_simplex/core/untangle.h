@@ -1,0 +1,62 @@
+/**
+ * \file untangle.h
+ * \brief Removing self-intersections after a fit.
+ *
+ * Where a closed mesh is pulled into a gap narrower than its faces (under the bunny's ears),
+ * opposite sheets can meet and cross; the result is a small crumpled patch of a few faces.
+ * untangle() finds the crossing triangles of the output triangulation (TriangulationMode::FaceFan),
+ * releases the simplex vertices of their faces and a few rings around them, and flattens that
+ * patch by umbrella smoothing (each released vertex moves halfway to the centroid of its three
+ * neighbours, Jacobi iterations) while every other vertex stays where the fit put it. It repeats
+ * with one more ring per pass until no triangle crosses another or the passes run out.
+ * Connectivity never changes.
+ *
+ * The search for crossing triangles sits behind IntersectionFinder so that the core stays free
+ * of a spatial index; the PCL adapter passes a BVH-based one (pcl_simplex/intersection_finder.h).
+ */
+#pragma once
+
+#include <pcl_simplex/core/simplex_mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace pcl_simplex {
+
+/** \brief Finds the triangles of a mesh that cross other triangles of it. */
+class IntersectionFinder
+{
+public:
+  virtual ~IntersectionFinder() = default;
+  /** \brief Per triangle of mesh: 1 when it intersects another triangle (triangles meeting only along
+    *  a shared edge or at a shared vertex do not count). */
+  virtual std::vector<std::uint8_t> intersectingTriangles(const TriangleMesh& mesh) const = 0;
+};
+
+/** \brief Parameters of untangle(). */
+struct UntangleParams
+{
+  int passes = 8;       ///< largest number of detect-and-smooth passes, [0, 100]
+  int iterations = 30;  ///< smoothing iterations per pass, [1, 100000]
+  int rings = 2;        ///< rings around the crossing faces released in the first pass (+1 per pass), [0, 32]
+};
+
+/** \brief What untangle() did. */
+struct UntangleReport
+{
+  std::size_t initial_triangles = 0; ///< crossing triangles before the first pass
+  std::size_t final_triangles = 0;   ///< crossing triangles after the last pass
+  int passes = 0;                    ///< relaxation passes run
+};
+
+/** \brief Per live surface face: 1 when one of its FaceFan triangles is flagged. */
+std::vector<std::uint8_t> facesOfTriangles(const SimplexMesh& mesh, const std::vector<std::uint8_t>& triangles);
+
+/** \brief Smooth the mesh around its self-intersections (see the file documentation).
+  * \param[in,out] mesh the fitted mesh (positions of released vertices change)
+  * \param[in] finder the crossing-triangle search
+  * \throw InvalidInputError on parameters out of range */
+UntangleReport untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntangleParams& params = {});
+
+} // namespace pcl_simplex

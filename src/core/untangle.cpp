@@ -1,0 +1,102 @@
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/triangulation.h>
+#include <pcl_simplex/core/untangle.h>
+
+#include <algorithm>
+#include <string>
+
+namespace pcl_simplex {
+
+std::vector<std::uint8_t>
+facesOfTriangles(const SimplexMesh& mesh, const std::vector<std::uint8_t>& triangles)
+{
+  // FaceFan lists, for every live surface face in id order, one triangle per face edge.
+  std::vector<std::uint8_t> faces(mesh.faceCapacity(), 0);
+  std::size_t t = 0;
+  for (FaceId f : mesh.faces()) {
+    if (mesh.isBoundary(f))
+      continue;
+    const std::size_t degree = static_cast<std::size_t>(mesh.faceDegree(f));
+    for (std::size_t k = 0; k < degree && t + k < triangles.size(); ++k)
+      if (triangles[t + k])
+        faces[f.idx()] = 1;
+    t += degree;
+  }
+  if (t != triangles.size())
+    throw InvalidInputError("facesOfTriangles: " + std::to_string(triangles.size()) + " triangle flags, expected " +
+                            std::to_string(t) + " (the FaceFan triangulation of the mesh)");
+  return faces;
+}
+
+namespace {
+
+std::size_t
+countFlags(const std::vector<std::uint8_t>& flags)
+{
+  return static_cast<std::size_t>(std::count(flags.begin(), flags.end(), 1));
+}
+
+} // namespace
+
+UntangleReport
+untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntangleParams& params)
+{
+  if (params.passes < 0 || params.passes > 100)
+    throw InvalidInputError("untangle passes = " + std::to_string(params.passes) + ", expected 0 to 100");
+  if (params.iterations < 1 || params.iterations > 100000)
+    throw InvalidInputError("untangle iterations = " + std::to_string(params.iterations) + ", expected 1 to 100000");
+  if (params.rings < 0 || params.rings > 32)
+    throw InvalidInputError("untangle rings = " + std::to_string(params.rings) + ", expected 0 to 32");
+  UntangleReport report;
+  std::vector<std::uint8_t> crossing = finder.intersectingTriangles(toTriangleMesh(mesh));
+  report.initial_triangles = report.final_triangles = countFlags(crossing);
+  if (report.initial_triangles == 0 || params.passes == 0)
+    return report;
+  std::vector<std::uint8_t> released(mesh.vertexCapacity(), 0);
+  std::vector<VertexId> frontier, next;
+  std::vector<Vec3> smoothed;
+  for (int pass = 0; pass < params.passes && report.final_triangles > 0; ++pass) {
+    // Release the vertices of the crossing faces and (rings + pass) rings around them.
+    const std::vector<std::uint8_t> faces = facesOfTriangles(mesh, crossing);
+    std::fill(released.begin(), released.end(), 0);
+    frontier.clear();
+    for (FaceId f : mesh.faces())
+      if (faces[f.idx()])
+        for (VertexId v : mesh.faceVertices(f))
+          if (!released[v.idx()]) {
+            released[v.idx()] = 1;
+            frontier.push_back(v);
+          }
+    for (int ring = 0; ring < params.rings + pass; ++ring) {
+      next.clear();
+      for (VertexId v : frontier)
+        for (int i = 0; i < 3; ++i) {
+          const VertexId w = mesh.neighbor(v, i);
+          if (!released[w.idx()]) {
+            released[w.idx()] = 1;
+            next.push_back(w);
+          }
+        }
+      frontier.swap(next);
+    }
+    // Umbrella smoothing of the released patch (Jacobi, lambda 1/2): a crumpled fold flattens
+    // within a few iterations, the rest of the mesh stays where the fit put it.
+    auto& pos = mesh.positions();
+    for (int it = 0; it < params.iterations; ++it) {
+      smoothed.assign(pos.begin(), pos.end());
+      for (VertexId v : mesh.vertices()) {
+        if (!released[v.idx()])
+          continue;
+        const Vec3 c = (pos[mesh.neighbor(v, 0).idx()] + pos[mesh.neighbor(v, 1).idx()] + pos[mesh.neighbor(v, 2).idx()]) / 3.0;
+        smoothed[v.idx()] = 0.5 * (pos[v.idx()] + c);
+      }
+      pos.swap(smoothed);
+    }
+    ++report.passes;
+    crossing = finder.intersectingTriangles(toTriangleMesh(mesh));
+    report.final_triangles = countFlags(crossing);
+  }
+  return report;
+}
+
+} // namespace pcl_simplex

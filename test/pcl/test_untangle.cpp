@@ -1,0 +1,84 @@
+#include <pcl_simplex/core/builders.h>
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/triangulation.h>
+#include <pcl_simplex/core/validation.h>
+#include <pcl_simplex/intersection_finder.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace pcl_simplex;
+
+namespace {
+
+std::size_t
+crossingTriangles(const SimplexMesh& m, const IntersectionFinder& finder)
+{
+  const std::vector<std::uint8_t> flags = finder.intersectingTriangles(toTriangleMesh(m));
+  return static_cast<std::size_t>(std::count(flags.begin(), flags.end(), 1));
+}
+
+} // namespace
+
+TEST(Untangle, AFittedSphereHasNoCrossingsAndIsLeftAlone)
+{
+  const SimplexMesh sphere = geodesicSphere(6, 1.0);
+  const auto finder = makeIntersectionFinder();
+  EXPECT_EQ(crossingTriangles(sphere, *finder), 0u);
+  SimplexMesh m = sphere;
+  const UntangleReport r = untangle(m, *finder);
+  EXPECT_EQ(r.initial_triangles, 0u);
+  EXPECT_EQ(r.passes, 0);
+  EXPECT_EQ(m.positions(), sphere.positions());
+}
+
+TEST(Untangle, SmoothsAPatchPushedThroughTheOtherSideBack)
+{
+  // Push the cap around the north pole straight down through the sphere: it crosses the
+  // southern hemisphere (a fold through the opposite sheet, as in a gap the fit was pulled into).
+  SimplexMesh m = geodesicSphere(8, 1.0);
+  const auto finder = makeIntersectionFinder();
+  for (VertexId v : m.vertices()) {
+    Vec3& p = m.positions()[v.idx()];
+    if (p.z > 0.9)
+      p.z -= 1.95; // a small dent whose bottom pokes out below the south pole
+  }
+  const std::size_t before = crossingTriangles(m, *finder);
+  ASSERT_GT(before, 0u);
+  const std::vector<Vec3> start = m.positions();
+  const std::size_t vertices = m.numVertices(), faces = m.numFaces();
+  UntangleParams params;
+  params.passes = 20;
+  const UntangleReport r = untangle(m, *finder, params);
+  EXPECT_EQ(r.initial_triangles, before);
+  EXPECT_EQ(r.final_triangles, 0u);
+  EXPECT_EQ(crossingTriangles(m, *finder), 0u);
+  EXPECT_GE(r.passes, 1);
+  // Connectivity untouched, positions finite, and the far side of the sphere did not move.
+  EXPECT_TRUE(validate(m).ok());
+  EXPECT_EQ(m.numVertices(), vertices);
+  EXPECT_EQ(m.numFaces(), faces);
+  for (VertexId v : m.vertices()) {
+    const Vec3& p = m.positions()[v.idx()];
+    ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+    if (start[v.idx()].z > -0.3 && start[v.idx()].z < 0.3) {
+      EXPECT_EQ(p, start[v.idx()]) << "vertex " << v.idx() << " on the equator moved";
+    }
+  }
+}
+
+TEST(Untangle, RejectsParametersOutOfRange)
+{
+  SimplexMesh m = geodesicSphere(3, 1.0);
+  const auto finder = makeIntersectionFinder();
+  UntangleParams bad;
+  bad.passes = -1;
+  EXPECT_THROW(untangle(m, *finder, bad), InvalidInputError);
+  bad = UntangleParams{};
+  bad.iterations = 0;
+  EXPECT_THROW(untangle(m, *finder, bad), InvalidInputError);
+  const std::vector<std::uint8_t> wrong(5, 0);
+  EXPECT_THROW(facesOfTriangles(m, wrong), InvalidInputError);
+}
