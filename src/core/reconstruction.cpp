@@ -141,12 +141,8 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   const OpenMpScope omp_scope(params.threads);
 
   ReconstructionResult result;
-  if (initial) {
-    if (!initial->isClosed() && params.max_vertices >= 8 * static_cast<int>(initial->numVertices()))
-      throw InvalidInputError("the initial mesh is open; refinement levels need a closed mesh (set max vertices "
-                              "below 8x its vertex count)");
+  if (initial)
     result.mesh = *initial;
-  }
   else
     result.mesh = enclosingSphere(points, params.initial_vertices);
 
@@ -154,9 +150,15 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   // Uniform 4x levels while they stay within half the vertex budget: at least half of it goes to
   // adaptive refinement, where the fit needs it (bunny at 10,000 vertices: Chamfer-L1 9.5e-4 with
   // uniform levels up to 8,000, 4.8e-4 when refinement starts from 2,000).
-  for (std::size_t v = result.mesh.numVertices(); 8 * v <= static_cast<std::size_t>(params.max_vertices); v *= 4)
+  // Without refinement the whole budget goes to uniform levels.
+  const std::size_t uniform_budget = static_cast<std::size_t>(params.max_vertices) / (params.refine > 0.0 ? 2 : 1);
+  for (std::size_t v = result.mesh.numVertices(); 4 * v <= uniform_budget; v *= 4)
     ++levels;
   result.levels = levels;
+  if (!result.mesh.isClosed() && levels > 1)
+    throw InvalidInputError("the initial mesh is open; uniform refinement levels need a closed mesh (set max "
+                            "vertices below " + std::to_string(8 * result.mesh.numVertices()) +
+                            ", 8x its vertex count, or refine to 0 and below 4x)");
 
   DeformationState state;
   int total = 0;
@@ -248,7 +250,8 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     dp.beta = params.beta;
     dp.damping = params.damping;
     dp.constraint = params.constraint;
-    dp.data_attraction = coarseForThePull() ? 0.0 : params.data_attraction;
+    // The last level always pulls: nothing finer inherits its folds, and untangle() removes them.
+    dp.data_attraction = (run.level + 1 < levels && coarseForThePull()) ? 0.0 : params.data_attraction;
     dp.rigidity = run.rigidity;
     dp.distance = run.distance;
     return dp;

@@ -27,8 +27,8 @@ struct ReconstructionParams
 {
   /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), >= 20. */
   int initial_vertices = 500;
-  /** \brief Upper bound on the final vertex count: uniform levels while 4 V <= max_vertices / 2,
-    *  then adaptive refinement up to max_vertices. */
+  /** \brief Upper bound on the final vertex count: uniform levels while 4 V <= max_vertices / 2
+    *  (max_vertices when refine = 0), then adaptive refinement up to max_vertices. */
   int max_vertices = 20000;
   /** \brief Iteration cap of each level, >= 1. */
   int iterations = 200;
@@ -52,9 +52,9 @@ struct ReconstructionParams
   double data_attraction = 1.0;
   /** \brief The data-to-mesh pull (data_attraction) acts only on levels whose mean edge length is
     *  at most this multiple of the data's median point spacing; coarser levels use the paper's
-    *  vertex-to-data force alone. Pulled toward data in a gap narrower than its faces (under the
-    *  bunny's ears), a coarse mesh is pushed in from several sides and crosses itself, and every
-    *  finer level inherits the crossing. 0 = the pull acts on every level. */
+    *  vertex-to-data force alone (the last level always pulls). Pulled toward data in a gap narrower
+    *  than its faces (under the bunny's ears), a coarse mesh is pushed in from several sides and
+    *  crosses itself, and every finer level inherits the crossing. 0 = the pull acts on every level. */
   double attraction_max_edge = 5.0;
   /** \brief Passes of untangle() after the fit when an IntersectionFinder is given, [0, 100]; 0 = off. */
   int untangle_passes = 8;
@@ -69,7 +69,7 @@ struct ReconstructionParams
     *  reached. 0 turns refinement off. */
   double refine = 0.01;
   /** \brief Largest number of refinement passes, >= 0. */
-  int refine_passes = 8;
+  int refine_passes = 12;
   /** \brief Iterations of deformation after each refinement pass, >= 1. */
   int refine_iterations = 30;
   /** \brief Open the mesh where the data is missing: faces with no data point within
