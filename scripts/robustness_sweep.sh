@@ -65,4 +65,23 @@ for row in open(f"{out}/cases.txt"):
             get("nonmanifold_edges", "non_manifold_edges"), get("components"), get("time_s", "seconds", "time")))
 open(f"{out}/sweep.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
+# Compact summary (one row per case; the README's table): simplex / Poisson / GP3 side by side.
+summary = ["| input | case | Chamfer-L1 simplex / Poisson / GP3 | HD95 simplex / Poisson / GP3 | watertight simplex / Poisson / GP3 | components simplex / Poisson / GP3 |",
+           "|---|---|---|---|---|---|"]
+def fmt(x):
+    try:
+        return "%.2e" % float(x)
+    except ValueError:
+        return "-"
+for row in open(f"{out}/cases.txt"):
+    name, label = row.strip().split("|")
+    try:
+        rows = {r["method"]: r for r in csv.DictReader(open(f"{out}/{name}/results.csv"))}
+    except OSError:
+        continue
+    pick = lambda key: " / ".join(fmt(rows[m].get(key, "")) if m in rows else "-" for m in ("simplex", "poisson", "gp3"))
+    pick_raw = lambda key: " / ".join(rows[m].get(key, "-") if m in rows else "-" for m in ("simplex", "poisson", "gp3"))
+    summary.append("| %s | %s | %s | %s | %s | %s |" % (name.split("_")[0], label, pick("chamfer_l1"), pick("hd95"),
+                                                    pick_raw("watertight"), pick_raw("components")))
+open(f"{out}/summary.md", "w").write("\n".join(summary) + "\n")
 PY

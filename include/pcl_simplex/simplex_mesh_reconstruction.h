@@ -109,7 +109,7 @@ public:
     *  surface where the data is missing (paper's end contours); 0 = closed surface (default 3). */
   inline void setOpenMissing(double k) { params_.open_missing = k; }
   inline double getOpenMissing() const { return params_.open_missing; }
-  /** \brief Passes of self-intersection removal after the fit (pcl_simplex/core/untangle.h), 0 = off (default 8). */
+  /** \brief Passes of self-intersection removal after the fit (pcl_simplex/core/untangle.h), 0 = off (default 24). */
   inline void setUntanglePasses(int n) { params_.untangle_passes = n; }
   inline int getUntanglePasses() const { return params_.untangle_passes; }
   /** \brief OpenMP threads, 0 = default (default 0). */

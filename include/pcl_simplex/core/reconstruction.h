@@ -57,7 +57,7 @@ struct ReconstructionParams
     *  crosses itself, and every finer level inherits the crossing. 0 = the pull acts on every level. */
   double attraction_max_edge = 5.0;
   /** \brief Passes of untangle() after the fit when an IntersectionFinder is given, [0, 100]; 0 = off. */
-  int untangle_passes = 8;
+  int untangle_passes = 24;
   /** \brief Metric-parameter adaptation gain gamma (paper §4.1: 0.03-0.25), applied in stage 2
     *  every adapt_every iterations; 0 turns adaptation off. */
   double gamma = 0.06;

@@ -37,7 +37,7 @@ public:
 /** \brief Parameters of untangle(). */
 struct UntangleParams
 {
-  int passes = 8;       ///< largest number of detect-and-smooth passes, [0, 100]
+  int passes = 24;      ///< largest number of detect-and-smooth passes, [0, 100]
   int iterations = 30;  ///< smoothing iterations per pass, [1, 100000]
   int rings = 2;        ///< rings around the crossing faces released in the first pass (+1 per pass), [0, 32]
 };
