@@ -54,3 +54,9 @@ if [ -x "$bin/pcl_simplex_render" ] && "${xrun[@]}" "$bin/pcl_simplex_render" "$
 else
   echo "figure2_cube.png not rendered (pcl_simplex_render needs an X display or xvfb-run)"
 fi
+
+# Paper Figure 4: the Cyberware face, 720-vertex sphere, then adapted and refined to ~1,700 vertices.
+if [ -x "$bin/pcl_simplex_fit_echo" ]; then
+  "$bin/pcl_simplex_fit_echo" 2> /dev/null | grep '^|' > "$OUT/figure4.md" || echo "pcl_simplex_fit_echo failed"
+  cat "$OUT/figure4.md"
+fi

@@ -16,6 +16,7 @@ xrun=()
 [ -z "${DISPLAY:-}" ] && command -v xvfb-run > /dev/null && xrun=(xvfb-run -a)
 "${xrun[@]}" "$bin/pcl_simplex_compare" out/bench/bunny_36k_normals.pcd -reference "$DATA/reconstruction/bun_zipper.ply" \
   -out "$OUT" -methods simplex,poisson,gp3,mc
-cp "$OUT/results.md" bench/results/bunny_compare.md
+# The copy links the copied picture; the per-method pictures stay in $OUT.
+sed -e 's/(side_by_side.png)/(bunny_side_by_side.png)/' -e '/^!\[simplex\](simplex.png)/d' "$OUT/results.md" > bench/results/bunny_compare.md
 [ -f "$OUT/side_by_side.png" ] && cp "$OUT/side_by_side.png" bench/results/bunny_side_by_side.png
 cat bench/results/bunny_compare.md
