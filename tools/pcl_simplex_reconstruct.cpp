@@ -54,6 +54,10 @@ printHelp(const char* name)
   print_info("    -attraction_max_edge E : the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
              "                           median point spacing, 0 = every level (default: %g)\n",
              d.attraction_max_edge);
+  print_info("    -refine_passes N     : largest number of refinement passes (default: %d)\n", d.refine_passes);
+  print_info("    -coarsen F           : at the vertex budget, merge faces whose criteria sum below F x the refinement\n"
+             "                           threshold, then refine on, 0 = off (default: %g)\n", d.coarsen);
+  print_info("    -coarsen_cycles N    : coarsening cycles at the budget (default: %d)\n", d.coarsen_cycles);
   print_info("    -untangle N          : passes of self-intersection removal after the fit, 0 = off (default: %d)\n",
              d.untangle_passes);
   print_info("    -gamma G             : metric-parameter adaptation gain, 0 = off (default: %g)\n", d.gamma);
@@ -78,7 +82,8 @@ const std::set<std::string> kValueOptions = {"-vertices", "-max_vertices", "-ite
                                              "-initial_distance", "-convergence", "-threads", "-init", "-attraction",
                                              "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor",
                                              "-open_missing", "-outliers", "-untangle",
-                                             "-attraction_max_edge"};
+                                             "-attraction_max_edge", "-refine_passes", "-coarsen",
+                                             "-coarsen_cycles"};
 const std::set<std::string> kSwitches = {"-polygons", "-quiet", "-h", "--help"};
 
 /** Parse a numeric option strictly: a present option without a readable value is an error. */
@@ -146,7 +151,9 @@ main(int argc, char** argv)
       !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine) ||
       !parseChecked(argc, argv, "-open_missing", p.open_missing) ||
       !parseChecked(argc, argv, "-untangle", p.untangle_passes) ||
-      !parseChecked(argc, argv, "-attraction_max_edge", p.attraction_max_edge))
+      !parseChecked(argc, argv, "-attraction_max_edge", p.attraction_max_edge) ||
+      !parseChecked(argc, argv, "-refine_passes", p.refine_passes) || !parseChecked(argc, argv, "-coarsen", p.coarsen) ||
+      !parseChecked(argc, argv, "-coarsen_cycles", p.coarsen_cycles))
     return 1;
   if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
     p.min_rigidity = p.rigidity;
@@ -273,8 +280,10 @@ main(int argc, char** argv)
   print_value("%zu", r.mesh.numSurfaceFaces());
   print_info(" faces (%zu output vertices, %zu polygons)\n",
              static_cast<std::size_t>(mesh.cloud.width) * mesh.cloud.height, mesh.polygons.size());
-  print_info("  iterations %d over %d levels, %d refinement passes (%zu faces split), vertex-to-data distance mean %g, max %g\n",
-             r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.mean_distance, r.max_distance);
+  print_info("  iterations %d over %d levels, %d refinement passes (%zu faces split, %zu vertices coarsened), "
+             "vertex-to-data distance mean %g, max %g\n",
+             r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.coarsened_vertices, r.mean_distance,
+             r.max_distance);
   if (r.untangled.initial_triangles > 0)
     print_info("  self-intersecting triangles: %zu, after %d untangle passes %zu\n", r.untangled.initial_triangles,
                r.untangled.passes, r.untangled.final_triangles);

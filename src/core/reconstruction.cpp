@@ -79,6 +79,9 @@ ReconstructionParams::validate() const
     throw InvalidInputError("adapt every = " + std::to_string(adapt_every) + ", expected >= 1");
   if (!std::isfinite(refine) || refine < 0.0 || refine > 10.0)
     throw InvalidInputError("refine = " + std::to_string(refine) + ", expected 0 (off) to 10");
+  detail::requireInRange(coarsen, 0.0, 100.0, false, "coarsen");
+  if (coarsen_cycles < 0 || coarsen_cycles > 1000)
+    throw InvalidInputError("coarsen cycles = " + std::to_string(coarsen_cycles) + ", expected 0 to 1000");
   if (refine_passes < 0 || refine_passes > 1000)
     throw InvalidInputError("refine passes = " + std::to_string(refine_passes) + ", expected 0 to 1000");
   if (refine_iterations < 1)
@@ -191,6 +194,8 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   constexpr int kResidualWindow = 10;
   constexpr double kResidualTolerance = 2e-3;
   constexpr int kAdaptationCycles = 8;
+  // A coarsening cycle never takes the mesh below this fraction of max_vertices.
+  constexpr double kCoarsenFloor = 0.8;
   auto deform = [&](Deformer& deformer, const Run& run, int max_iterations, bool adaptive) {
     int calm = 0;
     double residuals[kResidualWindow] = {};
@@ -284,8 +289,12 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   if (params.refine > 0.0 && !result.cancelled && !runs.empty()) {
     const Run& last = runs.back();
     const double threshold = params.refine * initial_area;
+    int coarsen_cycles = params.coarsen > 0.0 ? params.coarsen_cycles : 0;
     for (int pass = 0; pass < params.refine_passes && !result.cancelled; ++pass) {
-      if (result.mesh.numVertices() + 2 > static_cast<std::size_t>(params.max_vertices))
+      // At the vertex budget: coarsen flat, well-fitted regions (if cycles are left) to free
+      // vertices for the faces that still fit badly, else stop.
+      const bool at_budget = result.mesh.numVertices() + 2 > static_cast<std::size_t>(params.max_vertices);
+      if (at_budget && coarsen_cycles-- <= 0)
         break;
       const DeformationParams dp = makeParams(last);
       SimplexGeometry geometry;
@@ -298,7 +307,26 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       for (std::size_t v = 0; v < capacity; ++v)
         if (found[v])
           distance[v] = norm(target[v] - result.mesh.positions()[v]);
-      const std::vector<double> criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
+      std::vector<double> criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
+      if (at_budget) {
+        const std::size_t before = result.mesh.numVertices();
+        coarsen(result.mesh, criterion, params.coarsen * threshold,
+                static_cast<std::size_t>(kCoarsenFloor * params.max_vertices));
+        if (result.mesh.numVertices() == before)
+          break;
+        result.coarsened_vertices += before - result.mesh.numVertices();
+        state.refresh(result.mesh, {});
+        computeGeometry(result.mesh, geometry);
+        const std::size_t slots = result.mesh.vertexCapacity();
+        target.assign(slots, Vec3{0, 0, 0});
+        found.assign(slots, 0);
+        query.closestBatch(result.mesh.positions().data(), slots, dp.cutoff * dp.distance, target.data(), found.data());
+        distance.assign(slots, -1.0);
+        for (std::size_t v = 0; v < slots; ++v)
+          if (found[v] && result.mesh.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+            distance[v] = norm(target[v] - result.mesh.positions()[v]);
+        criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
+      }
       const RefineResult rr = refine(result.mesh, criterion, threshold, static_cast<std::size_t>(params.max_vertices));
       if (rr.faces_split == 0)
         break;

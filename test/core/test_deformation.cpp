@@ -391,6 +391,45 @@ TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
   EXPECT_GT(near_bump, 1.3 * far_side) << "near " << near_bump << " far " << far_side;
 }
 
+TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
+{
+  // A sphere with one bump: at the budget, coarsening takes vertices from the flat far side and
+  // refinement spends them on the bump.
+  std::vector<Vec3> pts = ellipsoidPoints(6000, 1.0, 1.0, 1.0, 21);
+  for (Vec3& p : pts) {
+    const double w = std::exp(-(squaredNorm(p - Vec3{0, 0, 1})) / 0.02);
+    p = p * (1.0 + 0.3 * w);
+  }
+  BruteForceClosestPoint data(pts);
+  ReconstructionParams p;
+  p.initial_vertices = 180;
+  p.max_vertices = 600;
+  p.iterations = 100;
+  p.refine = 0.002;
+  auto density = [](const SimplexMesh& m) {
+    int near_bump = 0, far_side = 0;
+    for (VertexId v : m.vertices()) {
+      const Vec3 u = normalized(m.position(v));
+      near_bump += u.z > 0.9;
+      far_side += u.z < -0.9;
+    }
+    return static_cast<double>(near_bump) / std::max(1, far_side);
+  };
+  p.coarsen = 0.0;
+  const ReconstructionResult plain = reconstructSurface(pts, data, p);
+  p.coarsen = 100.0; // the far side's faces (criterion ~ area x curvature of a coarse unit sphere) qualify
+  p.coarsen_cycles = 6;
+  const ReconstructionResult coarsened = reconstructSurface(pts, data, p);
+  EXPECT_VALID(coarsened.mesh);
+  EXPECT_EQ(plain.coarsened_vertices, 0u);
+  EXPECT_GT(coarsened.coarsened_vertices, 0u);
+  EXPECT_LE(coarsened.mesh.numVertices(), 600u);
+  EXPECT_GT(density(coarsened.mesh), density(plain.mesh))
+    << "plain " << plain.mesh.numVertices() << " vertices, " << plain.refinement_passes << " passes; coarsened "
+    << coarsened.mesh.numVertices() << ", " << coarsened.refinement_passes << " passes, "
+    << coarsened.coarsened_vertices << " removed";
+}
+
 TEST(Reconstruction, CancelAndBadInput)
 {
   const std::vector<Vec3> pts = ellipsoidPoints(500, 1.0, 1.0, 1.0, 13);

@@ -70,6 +70,14 @@ struct ReconstructionParams
   double refine = 0.01;
   /** \brief Largest number of refinement passes, >= 0. */
   int refine_passes = 12;
+  /** \brief Coarsening at the vertex budget: when refinement reaches max_vertices, edges between
+    *  two faces whose criteria sum below coarsen x the refinement threshold (flat, well fitted)
+    *  are removed (coarsen() in adaptation.h, down to 80 % of max_vertices) and refinement goes on
+    *  where the fit is still poor. [0, 100]; 0 = off. */
+  double coarsen = 2.0;
+  /** \brief Coarsening cycles at the budget, [0, 1000] (each costs a refinement pass; bunny at
+    *  10,000 vertices: Chamfer-L1 4.4e-4 without, 3.9e-4 with 1, 3.4e-4 with all 12 passes). */
+  int coarsen_cycles = 1;
   /** \brief Iterations of deformation after each refinement pass, >= 1. */
   int refine_iterations = 30;
   /** \brief Open the mesh where the data is missing: faces with no data point within
@@ -106,6 +114,7 @@ struct ReconstructionResult
   int levels = 0;
   int refinement_passes = 0;     ///< adaptive refinement passes done
   std::size_t refined_faces = 0; ///< faces split by adaptive refinement
+  std::size_t coarsened_vertices = 0; ///< vertices removed by coarsening at the budget
   bool cancelled = false;
   double mean_distance = 0;  ///< mean vertex-to-closest-data distance (absolute units)
   double max_distance = 0;
