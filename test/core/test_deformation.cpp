@@ -462,4 +462,17 @@ TEST(Reconstruction, CancelAndBadInput)
   bad = p;
   bad.min_rigidity = 9;
   EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  // The clean-up and schedule parameters of this session: each out of range is rejected.
+  for (int k = 0; k < 6; ++k) {
+    bad = p;
+    switch (k) {
+    case 0: bad.open_missing = -1.0; break;
+    case 1: bad.attraction_max_edge = std::nan(""); break;
+    case 2: bad.coarsen = -0.5; break;
+    case 3: bad.coarsen_cycles = -1; break;
+    case 4: bad.untangle_passes = 101; break;
+    default: bad.refine_passes = -1; break;
+    }
+    EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError) << "case " << k;
+  }
 }
