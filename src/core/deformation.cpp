@@ -1,8 +1,7 @@
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/errors.h>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
+#include "point_rtree.h"
 
 #include <algorithm>
 #include <iterator>
@@ -200,26 +199,20 @@ Deformer::computeReverseAttraction()
   if (assigned_step_ < 0 || steps_ - assigned_step_ >= params_.reassign_every || assignment_.size() != pts.size()) {
     // Exact assignment through an R-tree over the live vertices (Boost.Geometry, bulk-loaded);
     // its nearest query costs O(log V) however far the data point is.
-    namespace bg = boost::geometry;
     namespace bgi = boost::geometry::index;
-    using BoxPoint = bg::model::point<double, 3, bg::cs::cartesian>;
-    using Entry = std::pair<BoxPoint, std::uint32_t>;
-    std::vector<Entry> entries;
-    entries.reserve(mesh_.numVertices());
-    for (VertexId v : mesh_.vertices()) {
-      const Vec3& p = pos[v.idx()];
-      entries.emplace_back(BoxPoint(p.x, p.y, p.z), v.idx());
-    }
-    const bgi::rtree<Entry, bgi::quadratic<16>> tree(entries.begin(), entries.end());
+    live_.clear();
+    for (VertexId v : mesh_.vertices())
+      live_.push_back(v.idx());
+    const detail::PointRTree tree = detail::buildPointRTree(pos, &live_);
     assignment_.resize(pts.size());
     const double r2 = radius * radius;
 #pragma omp parallel
     {
-      std::vector<Entry> hit;
+      std::vector<detail::RTreeEntry> hit;
 #pragma omp for schedule(dynamic, 512)
       for (long i = 0; i < m; ++i) {
         hit.clear();
-        tree.query(bgi::nearest(BoxPoint(pts[i].x, pts[i].y, pts[i].z), 1), std::back_inserter(hit));
+        tree.query(bgi::nearest(detail::toRTreePoint(pts[i]), 1), std::back_inserter(hit));
         assignment_[i] = (!hit.empty() && squaredNorm(pos[hit[0].second] - pts[i]) <= r2) ? hit[0].second : kInvalidIndex;
       }
     }

@@ -2,8 +2,7 @@
 #include <pcl_simplex/core/missing_data.h>
 #include <pcl_simplex/core/triangulation.h>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
+#include "point_rtree.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,23 +19,16 @@ medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples)
   for (const Vec3& p : points)
     if (!isFinite(p))
       throw InvalidInputError("medianPointSpacing: data point is not finite");
-  namespace bg = boost::geometry;
   namespace bgi = boost::geometry::index;
-  using Point = bg::model::point<double, 3, bg::cs::cartesian>;
-  using Entry = std::pair<Point, std::size_t>;
-  std::vector<Entry> entries;
-  entries.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    entries.emplace_back(Point(points[i].x, points[i].y, points[i].z), i);
-  const bgi::rtree<Entry, bgi::quadratic<16>> tree(entries.begin(), entries.end());
+  const detail::PointRTree tree = detail::buildPointRTree(points);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, max_samples));
   std::vector<double> nearest;
-  std::vector<Entry> hit;
+  std::vector<detail::RTreeEntry> hit;
   for (std::size_t i = 0; i < points.size(); i += stride) {
     hit.clear();
-    const Point q(points[i].x, points[i].y, points[i].z);
     // The nearest other point: duplicates of i count (distance 0), i itself does not.
-    tree.query(bgi::nearest(q, 1) && bgi::satisfies([i](const Entry& e) { return e.second != i; }),
+    tree.query(bgi::nearest(detail::toRTreePoint(points[i]), 1) &&
+                 bgi::satisfies([i](const detail::RTreeEntry& e) { return e.second != i; }),
                std::back_inserter(hit));
     if (!hit.empty())
       nearest.push_back(norm(points[hit.front().second] - points[i]));

@@ -1,8 +1,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/outliers.h>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
+#include "point_rtree.h"
 
 #include <algorithm>
 #include <iterator>
@@ -22,27 +21,20 @@ findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor)
   for (const Vec3& p : points)
     if (!isFinite(p))
       throw InvalidInputError("isolated points: data point is not finite");
-  namespace bg = boost::geometry;
   namespace bgi = boost::geometry::index;
-  using Point = bg::model::point<double, 3, bg::cs::cartesian>;
-  using Entry = std::pair<Point, std::size_t>;
-  std::vector<Entry> entries;
-  entries.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    entries.emplace_back(Point(points[i].x, points[i].y, points[i].z), i);
-  const bgi::rtree<Entry, bgi::quadratic<16>> tree(entries.begin(), entries.end());
+  const detail::PointRTree tree = detail::buildPointRTree(points);
   const long n = static_cast<long>(points.size());
   std::vector<double> kth(points.size(), 0.0);
 #pragma omp parallel
   {
-    std::vector<Entry> hit;
+    std::vector<detail::RTreeEntry> hit;
 #pragma omp for schedule(dynamic, 1024)
     for (long i = 0; i < n; ++i) {
       hit.clear();
       const Vec3& p = points[static_cast<std::size_t>(i)];
-      tree.query(bgi::nearest(Point(p.x, p.y, p.z), static_cast<unsigned>(k + 1)), std::back_inserter(hit));
+      tree.query(bgi::nearest(detail::toRTreePoint(p), static_cast<unsigned>(k + 1)), std::back_inserter(hit));
       double far = 0.0; // the query returns the point itself among its k + 1 nearest
-      for (const Entry& e : hit)
+      for (const detail::RTreeEntry& e : hit)
         far = std::max(far, norm(points[e.second] - p));
       kth[static_cast<std::size_t>(i)] = far;
     }

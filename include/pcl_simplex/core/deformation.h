@@ -155,6 +155,7 @@ private:
   const ClosestPointQuery* data_ = nullptr;
   const std::vector<Vec3>* data_points_ = nullptr;
   std::vector<std::uint32_t> assignment_; ///< nearest vertex of each data point (kInvalidIndex: none)
+  std::vector<std::uint32_t> live_;       ///< live vertex slots (R-tree entries of the assignment)
   std::vector<Vec3> reverse_;              ///< mean offset of each vertex's data points
   std::vector<std::uint32_t> reverse_count_;
   std::vector<Vec3> reverse_tmp_;

@@ -1,0 +1,47 @@
+// Internal to the core: a bulk-loaded Boost.Geometry R-tree over 3-D points with their indices,
+// shared by the vertex assignment of the data-to-mesh pull, the point spacing and the
+// isolated-point test. Not installed.
+#pragma once
+
+#include <pcl_simplex/core/types.h>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace pcl_simplex {
+namespace detail {
+
+using RTreePoint = boost::geometry::model::point<double, 3, boost::geometry::cs::cartesian>;
+using RTreeEntry = std::pair<RTreePoint, std::uint32_t>; ///< point and its index
+using PointRTree = boost::geometry::index::rtree<RTreeEntry, boost::geometry::index::quadratic<16>>;
+
+inline RTreePoint
+toRTreePoint(const Vec3& p)
+{
+  return RTreePoint(p.x, p.y, p.z);
+}
+
+/** R-tree over points[indices[k]] (entry index = indices[k]); all points when indices is null. */
+inline PointRTree
+buildPointRTree(const std::vector<Vec3>& points, const std::vector<std::uint32_t>* indices = nullptr)
+{
+  std::vector<RTreeEntry> entries;
+  if (indices) {
+    entries.reserve(indices->size());
+    for (std::uint32_t i : *indices)
+      entries.emplace_back(toRTreePoint(points[i]), i);
+  }
+  else {
+    entries.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+      entries.emplace_back(toRTreePoint(points[i]), static_cast<std::uint32_t>(i));
+  }
+  return PointRTree(entries.begin(), entries.end());
+}
+
+} // namespace detail
+} // namespace pcl_simplex
