@@ -362,14 +362,39 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   EXPECT_LT(mean / r.mesh.numVertices(), 0.01 * c);
 }
 
-TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
+namespace {
+
+/** n points on the unit sphere with a narrow bump (30 % higher) at the north pole. */
+std::vector<Vec3>
+bumpySpherePoints(int n, unsigned seed)
 {
-  // A sphere with a narrow bump: refinement must spend its budget near the bump.
-  std::vector<Vec3> pts = ellipsoidPoints(8000, 1.0, 1.0, 1.0, 14);
+  std::vector<Vec3> pts = ellipsoidPoints(n, 1.0, 1.0, 1.0, seed);
   for (Vec3& p : pts) {
     const double w = std::exp(-(squaredNorm(p - Vec3{0, 0, 1})) / 0.02);
     p = p * (1.0 + 0.3 * w);
   }
+  return pts;
+}
+
+/** Vertices near the bump (unit direction z > 0.9) per vertex near the opposite pole. */
+double
+bumpDensityRatio(const SimplexMesh& m)
+{
+  int near_bump = 0, far_side = 0;
+  for (VertexId v : m.vertices()) {
+    const Vec3 u = normalized(m.position(v));
+    near_bump += u.z > 0.9;
+    far_side += u.z < -0.9;
+  }
+  return static_cast<double>(near_bump) / std::max(1, far_side);
+}
+
+} // namespace
+
+TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
+{
+  // A sphere with a narrow bump: refinement must spend its budget near the bump.
+  const std::vector<Vec3> pts = bumpySpherePoints(8000, 14);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
   p.initial_vertices = 180;
@@ -382,39 +407,20 @@ TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
   EXPECT_GT(r.mesh.numVertices(), 720u);
   EXPECT_LE(r.mesh.numVertices(), 1500u);
   // Vertex density (per unit of sphere area) near the bump vs. the opposite pole.
-  int near_bump = 0, far_side = 0;
-  for (VertexId v : r.mesh.vertices()) {
-    const Vec3 u = normalized(r.mesh.position(v));
-    near_bump += u.z > 0.9;
-    far_side += u.z < -0.9;
-  }
-  EXPECT_GT(near_bump, 1.3 * far_side) << "near " << near_bump << " far " << far_side;
+  EXPECT_GT(bumpDensityRatio(r.mesh), 1.3);
 }
 
 TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
 {
   // A sphere with one bump: at the budget, coarsening takes vertices from the flat far side and
   // refinement spends them on the bump.
-  std::vector<Vec3> pts = ellipsoidPoints(6000, 1.0, 1.0, 1.0, 21);
-  for (Vec3& p : pts) {
-    const double w = std::exp(-(squaredNorm(p - Vec3{0, 0, 1})) / 0.02);
-    p = p * (1.0 + 0.3 * w);
-  }
+  const std::vector<Vec3> pts = bumpySpherePoints(6000, 21);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
   p.initial_vertices = 180;
   p.max_vertices = 600;
   p.iterations = 100;
   p.refine = 0.002;
-  auto density = [](const SimplexMesh& m) {
-    int near_bump = 0, far_side = 0;
-    for (VertexId v : m.vertices()) {
-      const Vec3 u = normalized(m.position(v));
-      near_bump += u.z > 0.9;
-      far_side += u.z < -0.9;
-    }
-    return static_cast<double>(near_bump) / std::max(1, far_side);
-  };
   p.coarsen = 0.0;
   const ReconstructionResult plain = reconstructSurface(pts, data, p);
   p.coarsen = 100.0; // the far side's faces (criterion ~ area x curvature of a coarse unit sphere) qualify
@@ -424,7 +430,7 @@ TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
   EXPECT_EQ(plain.coarsened_vertices, 0u);
   EXPECT_GT(coarsened.coarsened_vertices, 0u);
   EXPECT_LE(coarsened.mesh.numVertices(), 600u);
-  EXPECT_GT(density(coarsened.mesh), density(plain.mesh))
+  EXPECT_GT(bumpDensityRatio(coarsened.mesh), bumpDensityRatio(plain.mesh))
     << "plain " << plain.mesh.numVertices() << " vertices, " << plain.refinement_passes << " passes; coarsened "
     << coarsened.mesh.numVertices() << ", " << coarsened.refinement_passes << " passes, "
     << coarsened.coarsened_vertices << " removed";
