@@ -91,7 +91,8 @@ public:
   inline void setNeighbors(int k) { neighbors_ = k; }
   inline int getNeighbors() const { return neighbors_; }
   /** \brief Ignore isolated points: those whose 8th nearest neighbour is farther than factor x the
-    *  median 8th-neighbour distance (pcl_simplex/core/outliers.h); 0 keeps every point (default 3). */
+    *  median 8th-neighbour distance (pcl_simplex/core/outliers.h); 0 keeps every point (default 3).
+    *  Not applied with setClosestPointQuery (the query indexes every finite point). */
   inline void setOutlierFactor(double factor) { outlier_factor_ = factor; }
   inline double getOutlierFactor() const { return outlier_factor_; }
   /** \brief Points ignored as isolated by the last reconstruction. */

@@ -154,7 +154,13 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   // adaptive refinement, where the fit needs it (bunny at 10,000 vertices: Chamfer-L1 9.5e-4 with
   // uniform levels up to 8,000, 4.8e-4 when refinement starts from 2,000).
   // Without refinement the whole budget goes to uniform levels.
-  const std::size_t uniform_budget = static_cast<std::size_t>(params.max_vertices) / (params.refine > 0.0 ? 2 : 1);
+  // The mesh never gets more vertices than the data has points: beyond that, vertices have no data
+  // of their own and crumple between the samples (PCL's 397-point bun0.pcd at 20,000 vertices:
+  // 42,000 crossing triangles).
+  const std::size_t budget =
+    std::max(result.mesh.numVertices(), std::min(static_cast<std::size_t>(params.max_vertices), points.size()));
+  result.vertex_budget = budget;
+  const std::size_t uniform_budget = budget / (params.refine > 0.0 ? 2 : 1);
   for (std::size_t v = result.mesh.numVertices(); 4 * v <= uniform_budget; v *= 4)
     ++levels;
   result.levels = levels;
@@ -293,7 +299,7 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     for (int pass = 0; pass < params.refine_passes && !result.cancelled; ++pass) {
       // At the vertex budget: coarsen flat, well-fitted regions (if cycles are left) to free
       // vertices for the faces that still fit badly, else stop.
-      const bool at_budget = result.mesh.numVertices() + 2 > static_cast<std::size_t>(params.max_vertices);
+      const bool at_budget = result.mesh.numVertices() + 2 > budget;
       if (at_budget && coarsen_cycles-- <= 0)
         break;
       const DeformationParams dp = makeParams(last);
@@ -311,7 +317,7 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       if (at_budget) {
         const std::size_t before = result.mesh.numVertices();
         coarsen(result.mesh, criterion, params.coarsen * threshold,
-                static_cast<std::size_t>(kCoarsenFloor * params.max_vertices));
+                static_cast<std::size_t>(kCoarsenFloor * static_cast<double>(budget)));
         if (result.mesh.numVertices() == before)
           break;
         result.coarsened_vertices += before - result.mesh.numVertices();
@@ -327,7 +333,7 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
             distance[v] = norm(target[v] - result.mesh.positions()[v]);
         criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
       }
-      const RefineResult rr = refine(result.mesh, criterion, threshold, static_cast<std::size_t>(params.max_vertices));
+      const RefineResult rr = refine(result.mesh, criterion, threshold, budget);
       if (rr.faces_split == 0)
         break;
       ++result.refinement_passes;

@@ -436,6 +436,26 @@ TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
     << coarsened.coarsened_vertices << " removed";
 }
 
+TEST(Reconstruction, NeverMoreVerticesThanDataPoints)
+{
+  const std::vector<Vec3> pts = ellipsoidPoints(300, 1.0, 1.0, 1.0, 5);
+  BruteForceClosestPoint data(pts);
+  ReconstructionParams p;
+  p.initial_vertices = 80;
+  p.max_vertices = 5000;
+  p.iterations = 60;
+  const ReconstructionResult r = reconstructSurface(pts, data, p);
+  EXPECT_VALID(r.mesh);
+  EXPECT_EQ(r.vertex_budget, 300u);
+  EXPECT_LE(r.mesh.numVertices(), 300u);
+  // The initial mesh is never cut down: 80 vertices on 50 points stay 80.
+  const std::vector<Vec3> few(pts.begin(), pts.begin() + 50);
+  BruteForceClosestPoint few_data(few);
+  const ReconstructionResult small = reconstructSurface(few, few_data, p);
+  EXPECT_EQ(small.vertex_budget, 80u);
+  EXPECT_EQ(small.mesh.numVertices(), 80u);
+}
+
 TEST(Reconstruction, CancelAndBadInput)
 {
   const std::vector<Vec3> pts = ellipsoidPoints(500, 1.0, 1.0, 1.0, 13);

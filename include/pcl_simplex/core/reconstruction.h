@@ -27,8 +27,9 @@ struct ReconstructionParams
 {
   /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), >= 20. */
   int initial_vertices = 500;
-  /** \brief Upper bound on the final vertex count: uniform levels while 4 V <= max_vertices / 2
-    *  (max_vertices when refine = 0), then adaptive refinement up to max_vertices. */
+  /** \brief Upper bound on the final vertex count, also never above the number of data points
+    *  (nor below the initial mesh): uniform levels while 4 V <= budget / 2 (budget when refine = 0),
+    *  then adaptive refinement up to the budget. */
   int max_vertices = 20000;
   /** \brief Iteration cap of each level, >= 1. */
   int iterations = 200;
@@ -116,6 +117,7 @@ struct ReconstructionResult
   std::size_t refined_faces = 0; ///< faces split by adaptive refinement
   std::size_t coarsened_vertices = 0; ///< vertices removed by coarsening at the budget
   bool cancelled = false;
+  std::size_t vertex_budget = 0; ///< min(max_vertices, data points), at least the initial vertex count
   double mean_distance = 0;  ///< mean vertex-to-closest-data distance (absolute units)
   double max_distance = 0;
   double point_spacing = 0;  ///< median nearest-neighbour distance of the data (absolute units)

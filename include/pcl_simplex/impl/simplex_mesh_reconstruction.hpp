@@ -63,12 +63,13 @@ SimplexMeshReconstruction<PointInT>::fit()
     points.push_back({p.x, p.y, p.z});
   }
   removed_outliers_ = 0;
-  if (outlier_factor_ != 0.0) {
-    if (!(outlier_factor_ > 1.0) || !std::isfinite(outlier_factor_)) {
-      PCL_ERROR("[pcl::%s::reconstruct] Invalid parameter: outlier factor = %g, expected 0 (off) or > 1.\n",
-                getClassName().c_str(), outlier_factor_);
-      return false;
-    }
+  if (outlier_factor_ != 0.0 && (!(outlier_factor_ > 1.0) || !std::isfinite(outlier_factor_))) {
+    PCL_ERROR("[pcl::%s::reconstruct] Invalid parameter: outlier factor = %g, expected 0 (off) or > 1.\n",
+              getClassName().c_str(), outlier_factor_);
+    return false;
+  }
+  // A user's closest-point query indexes all finite points: keep them all then, so that both agree.
+  if (outlier_factor_ != 0.0 && !query_) {
     const std::vector<std::uint8_t> isolated = pcl_simplex::findIsolatedPoints(points, 8, outlier_factor_);
     std::size_t kept = 0;
     for (std::size_t k = 0; k < points.size(); ++k)
