@@ -17,22 +17,6 @@ constexpr double kCutDegreePenalty = 0.1;         // splitFace(): weight of the 
 constexpr double kSharedFarFacePenalty = 0.5;     // splitFace(): both cut edges border the same face
 constexpr std::size_t kSplitExchanges = 8;        // splitFace(): equalising exchanges per split
 
-double
-meanEdgeLength(const SimplexMesh& mesh)
-{
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (VertexId v : mesh.vertices())
-    for (int i = 0; i < 3; ++i) {
-      const VertexId w = mesh.neighbor(v, i);
-      if (v < w) {
-        sum += norm(mesh.position(w) - mesh.position(v));
-        ++count;
-      }
-    }
-  return count > 0 ? sum / static_cast<double>(count) : 0.0;
-}
-
 inline double
 finiteOr(double x, double fallback)
 {

@@ -157,14 +157,7 @@ Deformer::meshChanged()
     for (int i = 0; i < 3; ++i)
       if (mesh_.isBoundary(mesh_.vertexFace(v, i)))
         contour_slot_[v.idx()] = static_cast<std::uint8_t>(i);
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (VertexId v : mesh_.vertices())
-    for (int i = 0; i < 3; ++i) {
-      sum += norm(mesh_.position(v) - mesh_.position(mesh_.neighbor(v, i)));
-      ++count;
-    }
-  reference_edge_ = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  reference_edge_ = meanEdgeLength(mesh_);
   neighborhoods_ = {};
   if (params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
     neighborhoods_ = computeNeighborhoods(mesh_, params_.rigidity);

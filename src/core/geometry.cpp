@@ -283,6 +283,21 @@ faceGaussCurvature(const SimplexMesh& mesh, const SimplexGeometry& geometry, Fac
 }
 
 double
+meanEdgeLength(const SimplexMesh& mesh)
+{
+  // Every edge is seen from both of its vertices (each vertex has three neighbours): the mean
+  // over all darts is the mean over the edges.
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (VertexId v : mesh.vertices())
+    for (int i = 0; i < 3; ++i) {
+      sum += norm(mesh.position(v) - mesh.position(mesh.neighbor(v, i)));
+      ++count;
+    }
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
+double
 signedVolume(const SimplexMesh& mesh)
 {
   double volume = 0.0;

@@ -200,7 +200,7 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   constexpr int kResidualWindow = 10;
   constexpr double kResidualTolerance = 2e-3;
   constexpr int kAdaptationCycles = 8;
-  // A coarsening cycle never takes the mesh below this fraction of max_vertices.
+  // A coarsening cycle never takes the mesh below this fraction of the vertex budget.
   constexpr double kCoarsenFloor = 0.8;
   auto deform = [&](Deformer& deformer, const Run& run, int max_iterations, bool adaptive) {
     int calm = 0;
@@ -241,19 +241,11 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
     }
     return true;
   };
-  // The mesh's mean edge length in units of the point spacing (for attraction_max_edge).
+  // Too coarse for the data-to-mesh pull: mean edge above attraction_max_edge point spacings.
   const double spacing = medianPointSpacing(points);
   auto coarseForThePull = [&]() {
-    if (!(params.attraction_max_edge > 0.0) || !(spacing > 0.0))
-      return false;
-    double sum = 0.0;
-    std::size_t count = 0;
-    for (VertexId v : result.mesh.vertices())
-      for (int i = 0; i < 3; ++i) {
-        sum += norm(result.mesh.position(v) - result.mesh.position(result.mesh.neighbor(v, i)));
-        ++count;
-      }
-    return count > 0 && sum / static_cast<double>(count) > params.attraction_max_edge * spacing;
+    return params.attraction_max_edge > 0.0 && spacing > 0.0 &&
+           meanEdgeLength(result.mesh) > params.attraction_max_edge * spacing;
   };
   auto makeParams = [&](const Run& run) {
     DeformationParams dp;
@@ -295,14 +287,8 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   if (params.refine > 0.0 && !result.cancelled && !runs.empty()) {
     const Run& last = runs.back();
     const double threshold = params.refine * initial_area;
-    int coarsen_cycles = params.coarsen > 0.0 ? params.coarsen_cycles : 0;
-    for (int pass = 0; pass < params.refine_passes && !result.cancelled; ++pass) {
-      // At the vertex budget: coarsen flat, well-fitted regions (if cycles are left) to free
-      // vertices for the faces that still fit badly, else stop.
-      const bool at_budget = result.mesh.numVertices() + 2 > budget;
-      if (at_budget && coarsen_cycles-- <= 0)
-        break;
-      const DeformationParams dp = makeParams(last);
+    // Refinement criterion of the current mesh, with each vertex's distance to its closest data point.
+    auto currentCriterion = [&](const DeformationParams& dp) {
       SimplexGeometry geometry;
       computeGeometry(result.mesh, geometry);
       const std::size_t capacity = result.mesh.vertexCapacity();
@@ -313,7 +299,17 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       for (std::size_t v = 0; v < capacity; ++v)
         if (found[v])
           distance[v] = norm(target[v] - result.mesh.positions()[v]);
-      std::vector<double> criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
+      return refinementCriterion(result.mesh, geometry, distance, dp.distance);
+    };
+    int coarsen_cycles = params.coarsen > 0.0 ? params.coarsen_cycles : 0;
+    for (int pass = 0; pass < params.refine_passes && !result.cancelled; ++pass) {
+      // At the vertex budget: coarsen flat, well-fitted regions (if cycles are left) to free
+      // vertices for the faces that still fit badly, else stop.
+      const bool at_budget = result.mesh.numVertices() + 2 > budget;
+      if (at_budget && coarsen_cycles-- <= 0)
+        break;
+      const DeformationParams dp = makeParams(last);
+      std::vector<double> criterion = currentCriterion(dp);
       if (at_budget) {
         const std::size_t before = result.mesh.numVertices();
         coarsen(result.mesh, criterion, params.coarsen * threshold,
@@ -322,16 +318,7 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
           break;
         result.coarsened_vertices += before - result.mesh.numVertices();
         state.refresh(result.mesh, {});
-        computeGeometry(result.mesh, geometry);
-        const std::size_t slots = result.mesh.vertexCapacity();
-        target.assign(slots, Vec3{0, 0, 0});
-        found.assign(slots, 0);
-        query.closestBatch(result.mesh.positions().data(), slots, dp.cutoff * dp.distance, target.data(), found.data());
-        distance.assign(slots, -1.0);
-        for (std::size_t v = 0; v < slots; ++v)
-          if (found[v] && result.mesh.isAlive(VertexId(static_cast<std::uint32_t>(v))))
-            distance[v] = norm(target[v] - result.mesh.positions()[v]);
-        criterion = refinementCriterion(result.mesh, geometry, distance, dp.distance);
+        criterion = currentCriterion(dp);
       }
       const RefineResult rr = refine(result.mesh, criterion, threshold, budget);
       if (rr.faces_split == 0)

@@ -177,7 +177,6 @@ private:
   std::vector<Vec3> internal_, external_, next_;
   std::vector<double> data_distance_;
   std::vector<std::uint8_t> contour_slot_; ///< 255, or the slot i whose face (i, i+1) is a hole
-
   double reference_edge_ = 0.0;            ///< mean edge length when the mesh was last set
 };
 

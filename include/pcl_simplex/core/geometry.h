@@ -107,6 +107,9 @@ double faceArea(const SimplexMesh& mesh, FaceId f);
 /** \brief Centroid of the vertices of f. */
 Vec3 faceCentroid(const SimplexMesh& mesh, FaceId f);
 
+/** \brief Mean edge length of the live mesh (0 when it has no vertex). */
+double meanEdgeLength(const SimplexMesh& mesh);
+
 /** \brief Total Gaussian curvature of face f: the signed area of the spherical polygon of its
   * vertices' normals (Van Oosterom-Strackee fan from their normalised mean). Positive on convex
   * (elliptic) regions, negative on saddles; sums to 4 pi over a closed genus-0 mesh. */
