@@ -53,7 +53,7 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
   if (report.initial_triangles == 0 || params.passes == 0)
     return report;
   std::vector<std::uint8_t> released(mesh.vertexCapacity(), 0);
-  std::vector<VertexId> frontier, next;
+  std::vector<VertexId> patch, frontier, next;
   std::vector<Vec3> smoothed;
   for (int pass = 0; pass < params.passes && report.final_triangles > 0; ++pass) {
     // Release the vertices of the crossing faces and (rings + pass) rings around them.
@@ -67,6 +67,7 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
             released[v.idx()] = 1;
             frontier.push_back(v);
           }
+    patch = frontier;
     for (int ring = 0; ring < params.rings + pass; ++ring) {
       next.clear();
       for (VertexId v : frontier)
@@ -77,20 +78,21 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
             next.push_back(w);
           }
         }
+      patch.insert(patch.end(), next.begin(), next.end());
       frontier.swap(next);
     }
     // Umbrella smoothing of the released patch (Jacobi, lambda 1/2): a crumpled fold flattens
     // within a few iterations, the rest of the mesh stays where the fit put it.
     auto& pos = mesh.positions();
+    smoothed.resize(patch.size());
     for (int it = 0; it < params.iterations; ++it) {
-      smoothed.assign(pos.begin(), pos.end());
-      for (VertexId v : mesh.vertices()) {
-        if (!released[v.idx()])
-          continue;
+      for (std::size_t k = 0; k < patch.size(); ++k) {
+        const VertexId v = patch[k];
         const Vec3 c = (pos[mesh.neighbor(v, 0).idx()] + pos[mesh.neighbor(v, 1).idx()] + pos[mesh.neighbor(v, 2).idx()]) / 3.0;
-        smoothed[v.idx()] = 0.5 * (pos[v.idx()] + c);
+        smoothed[k] = 0.5 * (pos[v.idx()] + c);
       }
-      pos.swap(smoothed);
+      for (std::size_t k = 0; k < patch.size(); ++k)
+        pos[patch[k].idx()] = smoothed[k];
     }
     ++report.passes;
     crossing = finder.intersectingTriangles(toTriangleMesh(mesh));
