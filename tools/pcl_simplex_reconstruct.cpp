@@ -4,6 +4,7 @@
 #include "io_tool_args.h"
 #include "tool_io.h"
 
+#include <pcl_simplex/core/outliers.h>
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
 
 #include <pcl/console/parse.h>
@@ -68,7 +69,8 @@ printHelp(const char* name)
              "                           (opens the surface where the data is missing), 0 = closed (default: %g)\n",
              d.open_missing);
   print_info("    -outliers F          : ignore points whose 8th nearest neighbour is farther than F x the median\n"
-             "                           8th-neighbour distance, 0 = keep all (default: 3)\n");
+             "                           8th-neighbour distance, 0 = keep all (default: %g)\n",
+             pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor());
   print_info("    -sor K               : drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n"
              "                           1 standard deviation), 0 = off (default: 0)\n");
   print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
@@ -164,7 +166,7 @@ main(int argc, char** argv)
     return 1;
   }
   int neighbors = 8, sor = 0;
-  double outliers = 3.0;
+  double outliers = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor();
   if (!parseChecked(argc, argv, "-neighbors", neighbors) || !parseChecked(argc, argv, "-sor", sor) ||
       !parseChecked(argc, argv, "-outliers", outliers))
     return 1;
@@ -172,8 +174,12 @@ main(int argc, char** argv)
     print_error("Invalid parameter: sor = %d, expected 0 (off) to 1000\n", sor);
     return 1;
   }
-  if (outliers != 0.0 && !(outliers > 1.0 && outliers < 1e6)) {
-    print_error("Invalid parameter: outliers = %g, expected 0 (off) or a factor > 1\n", outliers);
+  try {
+    if (outliers != 0.0)
+      pcl_simplex::checkIsolatedPointParameters(pcl::SimplexMeshReconstruction<pcl::PointXYZ>::kOutlierNeighbors,
+                                                outliers);
+  } catch (const std::exception& e) {
+    print_error("Invalid parameter: -outliers: %s (0 = off)\n", e.what());
     return 1;
   }
   if (neighbors < 1 || neighbors > 64) {

@@ -94,6 +94,8 @@ public:
     *  median 8th-neighbour distance (pcl_simplex/core/outliers.h); 0 keeps every point (default 3).
     *  Not applied with setClosestPointQuery (the query indexes every finite point). */
   inline void setOutlierFactor(double factor) { outlier_factor_ = factor; }
+  /** \brief k of the isolated-point test (its k-th nearest neighbour). */
+  static constexpr int kOutlierNeighbors = 8;
   inline double getOutlierFactor() const { return outlier_factor_; }
   /** \brief Points ignored as isolated by the last reconstruction. */
   inline std::size_t getRemovedOutliers() const { return removed_outliers_; }

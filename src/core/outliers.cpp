@@ -9,12 +9,18 @@
 
 namespace pcl_simplex {
 
-std::vector<std::uint8_t>
-findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor)
+void
+checkIsolatedPointParameters(int k, double factor)
 {
   if (k < 1 || k > 64)
     throw InvalidInputError("isolated points: k = " + std::to_string(k) + ", expected 1 to 64");
   detail::requireInRange(factor, 1.0, 1e6, true, "isolated-point factor");
+}
+
+std::vector<std::uint8_t>
+findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor)
+{
+  checkIsolatedPointParameters(k, factor);
   std::vector<std::uint8_t> isolated(points.size(), 0);
   if (points.size() <= static_cast<std::size_t>(k))
     return isolated;

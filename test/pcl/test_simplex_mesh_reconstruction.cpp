@@ -133,6 +133,9 @@ TEST(SimplexMeshReconstruction, IgnoresScatteredOutliers)
   s.setOutlierFactor(0.5); // neither off nor > 1
   s.reconstruct(mesh);
   EXPECT_TRUE(mesh.polygons.empty());
+  s.setOutlierFactor(1e7); // above the core's bound: an error, not an exception out of reconstruct()
+  EXPECT_NO_THROW(s.reconstruct(mesh));
+  EXPECT_TRUE(mesh.polygons.empty());
 }
 
 TEST(SimplexMeshReconstruction, PolygonOutputAndCloudOverload)

@@ -19,6 +19,9 @@
 
 namespace pcl_simplex {
 
+/** \brief Throws InvalidInputError unless k is in [1, 64] and factor in (1, 1e6] (findIsolatedPoints()). */
+void checkIsolatedPointParameters(int k, double factor);
+
 /** \brief Flags (1 = isolated) of points whose k-th nearest neighbour lies farther than factor x
   *  the median k-th-neighbour distance.
   * \param[in] points the data (finite)

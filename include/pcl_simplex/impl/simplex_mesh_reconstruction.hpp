@@ -62,34 +62,37 @@ SimplexMeshReconstruction<PointInT>::fit()
     finite->push_back(i);
     points.push_back({p.x, p.y, p.z});
   }
-  removed_outliers_ = 0;
-  if (outlier_factor_ != 0.0 && (!(outlier_factor_ > 1.0) || !std::isfinite(outlier_factor_))) {
-    PCL_ERROR("[pcl::%s::reconstruct] Invalid parameter: outlier factor = %g, expected 0 (off) or > 1.\n",
-              getClassName().c_str(), outlier_factor_);
-    return false;
-  }
-  // A user's closest-point query indexes all finite points: keep them all then, so that both agree.
-  if (outlier_factor_ != 0.0 && !query_) {
-    const std::vector<std::uint8_t> isolated = pcl_simplex::findIsolatedPoints(points, 8, outlier_factor_);
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < points.size(); ++k)
-      if (!isolated[k]) {
-        points[kept] = points[k];
-        (*finite)[kept] = (*finite)[k];
-        ++kept;
-      }
-    removed_outliers_ = points.size() - kept;
-    points.resize(kept);
-    finite->resize(kept);
-    if (removed_outliers_ > 0)
-      PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(), removed_outliers_);
-  }
   if (points.size() < 4) {
     PCL_ERROR("[pcl::%s::reconstruct] Only %zu finite input points; at least 4 are needed.\n", getClassName().c_str(),
               points.size());
     return false;
   }
   try {
+    // Isolated points (a user's closest-point query indexes all finite points: keep them all then,
+    // so that both agree).
+    removed_outliers_ = 0;
+    if (outlier_factor_ != 0.0) {
+      pcl_simplex::checkIsolatedPointParameters(kOutlierNeighbors, outlier_factor_);
+      if (!query_) {
+        const std::vector<std::uint8_t> isolated =
+          pcl_simplex::findIsolatedPoints(points, kOutlierNeighbors, outlier_factor_);
+        std::size_t kept = 0;
+        for (std::size_t k = 0; k < points.size(); ++k)
+          if (!isolated[k]) {
+            points[kept] = points[k];
+            (*finite)[kept] = (*finite)[k];
+            ++kept;
+          }
+        removed_outliers_ = points.size() - kept;
+        points.resize(kept);
+        finite->resize(kept);
+        if (removed_outliers_ > 0)
+          PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(), removed_outliers_);
+      }
+    }
+    if (points.size() < 4)
+      throw pcl_simplex::InvalidInputError("only " + std::to_string(points.size()) +
+                                           " finite input points are left, at least 4 are needed");
     // The user's search method if set (queried point by point); otherwise FLANN's kd-tree (the
     // index pcl::KdTreeFLANN wraps), queried in batches, also for organized clouds.
     std::unique_ptr<pcl_simplex::ClosestPointQuery> query;
