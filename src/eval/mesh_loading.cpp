@@ -1,6 +1,7 @@
 #include <pcl_simplex/eval/mesh_loading.h>
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -130,19 +131,26 @@ pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Point3>& points, s
     for (int k = 0; k < 3; ++k)
       if (f.name == names[k])
         fields[k] = &f;
-  for (int k = 0; k < 3; ++k)
+  for (int k = 0; k < 3; ++k) {
     if (!fields[k]) {
       setError(error, std::string("the point data has no '") + names[k] + "' field");
       return false;
     }
-  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (n > 0 && cloud.data.size() < n * cloud.point_step) {
-    setError(error, "the point data is shorter than width x height x point_step");
+    const std::size_t size = pcl::getFieldSize(fields[k]->datatype);
+    if (size == 0 || fields[k]->offset + size > cloud.point_step) {
+      setError(error, std::string("the '") + names[k] + "' field does not fit in a point");
+      return false;
+    }
+  }
+  const std::size_t width = cloud.width, height = cloud.height;
+  const std::size_t n = width * height;
+  if (n > 0 && cloud.data.size() < (height - 1) * static_cast<std::size_t>(cloud.row_step) + width * cloud.point_step) {
+    setError(error, "the point data is shorter than its rows");
     return false;
   }
   points.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint8_t* base = cloud.data.data() + i * cloud.point_step;
+    const std::uint8_t* base = cloud.data.data() + (i / width) * cloud.row_step + (i % width) * cloud.point_step;
     for (int k = 0; k < 3; ++k)
       points[i][k] = readNumber(base + fields[k]->offset, fields[k]->datatype);
   }

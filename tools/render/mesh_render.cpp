@@ -5,6 +5,7 @@
 #include <pcl/point_types.h>
 #include <pcl/conversions.h>
 #include <pcl/surface/vtk_smoothing/vtk_utils.h>
+#include <pcl_simplex/eval/mesh_loading.h>
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -46,80 +47,6 @@ namespace {
 constexpr int kMinPanelSize = 16;
 constexpr int kMaxWindowSize = 16384; // a common GL_MAX_RENDERBUFFER_SIZE (Mesa llvmpipe)
 
-const pcl::PCLPointField*
-field(const pcl::PCLPointCloud2& cloud, const char* name)
-{
-  for (const auto& f : cloud.fields)
-    if (f.name == name)
-      return &f;
-  return nullptr;
-}
-
-std::size_t
-datatypeSize(std::uint8_t type)
-{
-  switch (type) {
-  case pcl::PCLPointField::INT8:
-  case pcl::PCLPointField::UINT8:
-    return 1;
-  case pcl::PCLPointField::INT16:
-  case pcl::PCLPointField::UINT16:
-    return 2;
-  case pcl::PCLPointField::INT32:
-  case pcl::PCLPointField::UINT32:
-  case pcl::PCLPointField::FLOAT32:
-    return 4;
-  case pcl::PCLPointField::FLOAT64:
-    return 8;
-  default:
-    return 0;
-  }
-}
-
-double
-readScalar(const std::uint8_t* p, std::uint8_t type)
-{
-  switch (type) {
-  case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
-  case pcl::PCLPointField::UINT8: return *p;
-  case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-  case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-  case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-  case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-  case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-  case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
-  default: return std::numeric_limits<double>::quiet_NaN();
-  }
-}
-
-/** x, y, z of every point of the cloud, whatever the field type (NaN where unreadable); false if
- * the cloud has no usable x, y, z fields. */
-bool
-coordinates(const pcl::PCLPointCloud2& cloud, std::vector<Vec3>& out)
-{
-  out.clear();
-  const pcl::PCLPointField* f[3] = {field(cloud, "x"), field(cloud, "y"), field(cloud, "z")};
-  for (const auto* fi : f)
-    if (fi == nullptr || datatypeSize(fi->datatype) == 0 ||
-        fi->offset + datatypeSize(fi->datatype) > cloud.point_step)
-      return false;
-  const std::size_t width = cloud.width, height = cloud.height;
-  out.reserve(width * height);
-  for (std::size_t row = 0; row < height; ++row)
-    for (std::size_t col = 0; col < width; ++col) {
-      const std::size_t base = row * cloud.row_step + col * cloud.point_step;
-      Vec3 p;
-      for (int k = 0; k < 3; ++k) {
-        const std::size_t at = base + f[k]->offset;
-        p[k] = at + datatypeSize(f[k]->datatype) <= cloud.data.size()
-                 ? readScalar(&cloud.data[at], f[k]->datatype)
-                 : std::numeric_limits<double>::quiet_NaN();
-      }
-      out.push_back(p);
-    }
-  return true;
-}
-
 bool
 finite(const Vec3& p)
 {
@@ -139,7 +66,7 @@ clean(const pcl::PolygonMesh& in)
 {
   CleanMesh out;
   std::vector<Vec3> points;
-  if (!coordinates(in.cloud, points)) {
+  if (!eval::pointsFromCloud(in.cloud, points)) {
     out.skipped_polygons = in.polygons.size();
     return out;
   }
@@ -301,7 +228,7 @@ std::optional<Box>
 meshBounds(const pcl::PolygonMesh& mesh)
 {
   std::vector<Vec3> points;
-  if (!coordinates(mesh.cloud, points))
+  if (!eval::pointsFromCloud(mesh.cloud, points))
     return std::nullopt;
   std::optional<Box> box;
   for (const auto& poly : mesh.polygons) {
