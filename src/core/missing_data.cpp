@@ -42,11 +42,14 @@ medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples)
 
 std::vector<std::uint8_t>
 facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double max_distance,
-                  std::size_t min_region)
+                  std::size_t min_region, double void_distance)
 {
   if (!std::isfinite(max_distance) || !(max_distance > 0.0))
     throw InvalidInputError("facesAwayFromData: max distance = " + std::to_string(max_distance) +
                             ", expected a positive finite distance");
+  if (std::isnan(void_distance) || void_distance < 0.0)
+    throw InvalidInputError("facesAwayFromData: void distance = " + std::to_string(void_distance) +
+                            ", expected 0 (off) or a distance");
   std::vector<std::uint8_t> away(mesh.faceCapacity(), 0);
   std::vector<FaceId> faces;
   std::vector<Vec3> points;
@@ -62,6 +65,22 @@ facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double
     away[faces[k].idx()] = found[k] ? 0 : 1;
   if (min_region <= 1)
     return away;
+  // Faces of a small region that are farther than void_distance from the data: no sampling void.
+  std::vector<std::uint8_t> deep(mesh.faceCapacity(), 0);
+  if (void_distance > max_distance && std::isfinite(void_distance)) {
+    std::vector<Vec3> far_points;
+    std::vector<FaceId> far_faces;
+    for (std::size_t k = 0; k < faces.size(); ++k)
+      if (!found[k]) {
+        far_faces.push_back(faces[k]);
+        far_points.push_back(points[k]);
+      }
+    std::vector<std::uint8_t> near(far_points.size(), 0);
+    closest.resize(far_points.size());
+    data.closestBatch(far_points.data(), far_points.size(), void_distance, closest.data(), near.data());
+    for (std::size_t k = 0; k < far_faces.size(); ++k)
+      deep[far_faces[k].idx()] = near[k] ? 0 : 1;
+  }
   // Unflag the connected regions (across edges) of fewer than min_region faces.
   std::vector<std::uint8_t> seen(mesh.faceCapacity(), 0);
   std::vector<FaceId> region, stack;
@@ -69,12 +88,14 @@ facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double
     if (!away[seed.idx()] || seen[seed.idx()])
       continue;
     region.clear();
+    bool has_deep = false;
     stack.assign(1, seed);
     seen[seed.idx()] = 1;
     while (!stack.empty()) {
       const FaceId f = stack.back();
       stack.pop_back();
       region.push_back(f);
+      has_deep = has_deep || deep[f.idx()];
       const DartId start = mesh.faceDart(f);
       DartId d = start;
       do {
@@ -86,7 +107,7 @@ facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double
         d = mesh.faceNext(d);
       } while (d != start);
     }
-    if (region.size() < min_region)
+    if (region.size() < min_region && !has_deep)
       for (FaceId f : region)
         away[f.idx()] = 0;
   }

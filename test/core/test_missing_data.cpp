@@ -127,3 +127,34 @@ TEST(MissingData, IsolatedVoidsStayClosed)
   const std::vector<std::uint8_t> regions = facesAwayFromData(m, query, 0.2); // min_region 3
   EXPECT_EQ(std::count(regions.begin(), regions.end(), 1), 0);
 }
+
+TEST(MissingData, SmallHolesWiderThanTheVoidDistanceOpen)
+{
+  const double R = 2.0;
+  const SimplexMesh m = geodesicSphere(8, R);
+  const FaceId hole = *m.faces().begin();
+  const Vec3 c = facePoint(m, hole);
+  auto dataWithout = [&](double radius) {
+    std::vector<Vec3> data;
+    for (const Vec3& p : sphereCap(R, kPi, 120, 240))
+      if (norm(p - c) > radius)
+        data.push_back(p);
+    return data;
+  };
+  auto flagged = [](const std::vector<std::uint8_t>& f) { return std::count(f.begin(), f.end(), 1); };
+  // A hole of radius 0.4 flags fewer than 3 faces: closed by the region rule alone, open when a
+  // face point is farther than the void distance 0.3 from the data.
+  const BruteForceClosestPoint big(dataWithout(0.4));
+  ASSERT_LE(flagged(facesAwayFromData(m, big, 0.2, 1)), 2);
+  EXPECT_EQ(flagged(facesAwayFromData(m, big, 0.2)), 0);
+  const std::vector<std::uint8_t> open = facesAwayFromData(m, big, 0.2, 3, 0.3);
+  EXPECT_EQ(open[hole.idx()], 1);
+  EXPECT_EQ(open, facesAwayFromData(m, big, 0.2, 1)); // the whole small region opens
+  // A void of radius 0.25 (face point within 0.3 of the data) stays closed.
+  const BruteForceClosestPoint small(dataWithout(0.25));
+  EXPECT_EQ(flagged(facesAwayFromData(m, small, 0.2, 3, 0.3)), 0);
+  // A void distance at or below max_distance changes nothing; negative or NaN is an error.
+  EXPECT_EQ(flagged(facesAwayFromData(m, big, 0.2, 3, 0.2)), 0);
+  EXPECT_THROW(facesAwayFromData(m, big, 0.2, 3, -1.0), InvalidInputError);
+  EXPECT_THROW(facesAwayFromData(m, big, 0.2, 3, std::nan("")), InvalidInputError);
+}

@@ -29,13 +29,20 @@ double medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_sampl
 
 /** \brief Flags (indexed by face id, size faceCapacity()) of the live surface faces whose face
   *  point has no data point within max_distance, in connected regions (faces sharing edges) of at
-  *  least min_region faces. Boundary and dead faces are never flagged.
+  *  least min_region faces, or in smaller regions that hold a face with no data within
+  *  void_distance. Boundary and dead faces are never flagged.
   *
   *  The region size separates missing data from sampling voids: even an unstructured (Poisson)
   *  sample leaves a few isolated empty spots larger than 3 x its median spacing, one face wide,
-  *  while an unseen part of the object spans many faces.
-  * \throw InvalidInputError when max_distance is not positive and finite */
+  *  while an unseen part of the object spans many faces. A hole in the data smaller than
+  *  min_region faces is still missing data when it is much wider than any sampling void: in a
+  *  Poisson sample of median spacing s, the chance that a given spot has no point within k s is
+  *  2^(-k^2) (k = 3: 1/512, k = 5: 3e-8).
+  * \param[in] void_distance 0 (off) or a distance above max_distance (typically 5 median spacings)
+  * \throw InvalidInputError when max_distance is not positive and finite, or void_distance is
+  *  negative or NaN */
 std::vector<std::uint8_t> facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data,
-                                            double max_distance, std::size_t min_region = 3);
+                                            double max_distance, std::size_t min_region = 3,
+                                            double void_distance = 0.0);
 
 } // namespace pcl_simplex
