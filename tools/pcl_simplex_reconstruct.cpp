@@ -51,7 +51,8 @@ printHelp(const char* name)
              d.convergence);
   print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
              d.data_attraction);
-  print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point (default: 8)\n");
+  print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point (default: %d)\n",
+             pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors());
   print_info("    -attraction_max_edge E : the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
              "                           median point spacing, 0 = every level (default: %g)\n",
              d.attraction_max_edge);
@@ -165,7 +166,7 @@ main(int argc, char** argv)
     print_error("Invalid parameter: %s\n", e.what());
     return 1;
   }
-  int neighbors = 8, sor = 0;
+  int neighbors = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors(), sor = 0;
   double outliers = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor();
   if (!parseChecked(argc, argv, "-neighbors", neighbors) || !parseChecked(argc, argv, "-sor", sor) ||
       !parseChecked(argc, argv, "-outliers", outliers))

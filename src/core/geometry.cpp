@@ -108,7 +108,7 @@ computeVertexGeometry(const Vec3& p, const Vec3& p1, const Vec3& p2, const Vec3&
   // phi = atan2(2 r h, r^2 - d^2 - h^2): Delingette's (sin, cos) pair times 2|h| R > 0.
   const double sn = 2.0 * r * h;
   const double cs = r * r - d * d - h * h;
-  const double len = std::hypot(sn, cs);
+  const double len = std::sqrt(sn * sn + cs * cs); // unit-scaled coordinates: no overflow, and faster than hypot
   if (!(len > 0.0)) { // P on the circumcircle itself: four concyclic points
     g.flags |= kPlanar;
     return g;

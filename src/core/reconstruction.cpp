@@ -7,6 +7,7 @@
 #include <pcl_simplex/core/subdivision.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <string>
 
@@ -202,6 +203,8 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   constexpr int kAdaptationCycles = 8;
   // A coarsening cycle never takes the mesh below this fraction of the vertex budget.
   constexpr double kCoarsenFloor = 0.8;
+  // A coarsening cycle must lower the total refinement criterion by this fraction, or cycles stop.
+  constexpr double kCycleGain = 0.02;
   auto deform = [&](Deformer& deformer, const Run& run, int max_iterations, bool adaptive) {
     int calm = 0;
     double residuals[kResidualWindow] = {};
@@ -302,6 +305,8 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       return refinementCriterion(result.mesh, geometry, distance, dp.distance);
     };
     int coarsen_cycles = params.coarsen > 0.0 ? params.coarsen_cycles : 0;
+    // Total criterion when the last coarsening cycle started (-1: none yet).
+    double cycle_total = -1.0;
     for (int pass = 0; pass < params.refine_passes && !result.cancelled; ++pass) {
       // At the vertex budget: coarsen flat, well-fitted regions (if cycles are left) to free
       // vertices for the faces that still fit badly, else stop.
@@ -311,6 +316,12 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       const DeformationParams dp = makeParams(last);
       std::vector<double> criterion = currentCriterion(dp);
       if (at_budget) {
+        // Cycles go on while each lowers the mesh's total criterion by kCycleGain (bunny: 5 cycles
+        // at 10,000 vertices, 1-2 at 20,000, where the vertices already match the data).
+        const double total_criterion = std::accumulate(criterion.begin(), criterion.end(), 0.0);
+        if (cycle_total >= 0.0 && total_criterion > (1.0 - kCycleGain) * cycle_total)
+          break;
+        cycle_total = total_criterion;
         const std::size_t before = result.mesh.numVertices();
         coarsen(result.mesh, criterion, params.coarsen * threshold,
                 static_cast<std::size_t>(kCoarsenFloor * static_cast<double>(budget)));
@@ -330,7 +341,10 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
       deformer.setParams(dp);
       deformer.setData(&query);
       deformer.setDataPoints(&points);
-      if (!deform(deformer, last, params.refine_iterations, true))
+      // After a coarsening cycle half the iterations do (bunny, 10,000 and 20,000 vertices: same
+      // Chamfer-L1 with 15 as with 30).
+      const int iterations = at_budget ? std::max(1, params.refine_iterations / 2) : params.refine_iterations;
+      if (!deform(deformer, last, iterations, true))
         result.cancelled = true;
     }
   }
@@ -342,7 +356,12 @@ reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& que
   result.iterations = total;
   result.point_spacing = spacing;
   if (params.open_missing > 0.0 && result.point_spacing > 0.0 && !result.cancelled) {
-    result.omitted_faces = facesAwayFromData(result.mesh, query, params.open_missing * result.point_spacing);
+    // Regions of fewer than 3 faces are sampling voids unless a face point is 5/3 farther (5 median
+    // spacings at the default): a Poisson sample leaves such a void with chance 2^-25 per spot.
+    constexpr std::size_t kMinRegion = 3;
+    constexpr double kVoidRatio = 5.0 / 3.0;
+    const double max_distance = params.open_missing * result.point_spacing;
+    result.omitted_faces = facesAwayFromData(result.mesh, query, max_distance, kMinRegion, kVoidRatio * max_distance);
     result.num_omitted_faces =
       static_cast<std::size_t>(std::count(result.omitted_faces.begin(), result.omitted_faces.end(), 1));
   }

@@ -436,6 +436,29 @@ TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
     << coarsened.coarsened_vertices << " removed";
 }
 
+TEST(Reconstruction, CoarseningCyclesStopWhenTheyNoLongerPay)
+{
+  // Each cycle must lower the total refinement criterion by 2 %: with room for 200 cycles, the
+  // bumpy sphere stops after a few, and the cycles it ran still moved vertices to the bump.
+  const std::vector<Vec3> pts = bumpySpherePoints(6000, 21);
+  BruteForceClosestPoint data(pts);
+  ReconstructionParams p;
+  p.initial_vertices = 180;
+  p.iterations = 100;
+  p.refine = 0.002;
+  p.max_vertices = 1500;
+  p.coarsen = 100.0;
+  p.coarsen_cycles = 200; // without the 2 % rule: 200 cycles, 17,000 vertices removed
+  p.refine_passes = 400;
+  const ReconstructionResult r = reconstructSurface(pts, data, p);
+  EXPECT_VALID(r.mesh);
+  EXPECT_GT(r.coarsened_vertices, 0u);
+  EXPECT_LT(r.refinement_passes, 40) << r.coarsened_vertices << " vertices coarsened";
+  p.coarsen = 0.0;
+  const ReconstructionResult plain = reconstructSurface(pts, data, p);
+  EXPECT_GT(bumpDensityRatio(r.mesh), bumpDensityRatio(plain.mesh));
+}
+
 TEST(Reconstruction, NeverMoreVerticesThanDataPoints)
 {
   const std::vector<Vec3> pts = ellipsoidPoints(300, 1.0, 1.0, 1.0, 5);

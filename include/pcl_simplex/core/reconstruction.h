@@ -69,21 +69,23 @@ struct ReconstructionParams
     *  last uniform level, then the mesh deforms again, until no face exceeds it or max_vertices is
     *  reached. 0 turns refinement off. */
   double refine = 0.01;
-  /** \brief Largest number of refinement passes, >= 0. */
-  int refine_passes = 12;
+  /** \brief Largest number of refinement passes, >= 0 (coarsening cycles included). */
+  int refine_passes = 20;
   /** \brief Coarsening at the vertex budget: when refinement reaches max_vertices, edges between
     *  two faces whose criteria sum below coarsen x the refinement threshold (flat, well fitted)
     *  are removed (coarsen() in adaptation.h, down to 80 % of max_vertices) and refinement goes on
     *  where the fit is still poor. [0, 100]; 0 = off. */
   double coarsen = 2.0;
-  /** \brief Coarsening cycles at the budget, [0, 1000] (each costs a refinement pass; bunny at
-    *  10,000 vertices: Chamfer-L1 4.4e-4 without, 3.9e-4 with 1, 3.4e-4 with all 12 passes). */
-  int coarsen_cycles = 1;
-  /** \brief Iterations of deformation after each refinement pass, >= 1. */
+  /** \brief Largest number of coarsening cycles at the budget, [0, 1000]. Each costs a refinement
+    *  pass; cycles stop earlier once one lowers the total refinement criterion by less than 2 %
+    *  (bunny: about 5 cycles at 10,000 vertices, 1-2 at 20,000). */
+  int coarsen_cycles = 12;
+  /** \brief Iterations of deformation after each refinement pass, >= 1 (half of them after a coarsening cycle). */
   int refine_iterations = 30;
   /** \brief Open the mesh where the data is missing: faces with no data point within
     *  open_missing x the median point spacing of their face point are left out of the output
-    *  (missing_data.h). 0 keeps the surface closed. */
+    *  (missing_data.h), in regions of at least 3 faces, or in smaller ones when a face point has
+    *  no data within 5/3 x that distance (a hole, not a sampling void). 0 keeps the surface closed. */
   double open_missing = 3.0;
   /** \brief Shape constraint of the internal force. */
   ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
