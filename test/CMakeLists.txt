@@ -10,6 +10,7 @@ add_executable(test_core
   core/test_deformation.cpp
   core/test_missing_data.cpp
   core/test_outliers.cpp
+  core/test_noise.cpp
 )
 target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
 target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -51,7 +51,8 @@ printHelp(const char* name)
              d.convergence);
   print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
              d.data_attraction);
-  print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point (default: %d)\n",
+  print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point,\n"
+             "                           0 = from the data's noise ratio: 4 on clean scans, up to 32 (default: %d)\n",
              pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors());
   print_info("    -attraction_max_edge E : the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
              "                           median point spacing, 0 = every level (default: %g)\n",
@@ -183,8 +184,8 @@ main(int argc, char** argv)
     print_error("Invalid parameter: -outliers: %s (0 = off)\n", e.what());
     return 1;
   }
-  if (neighbors < 1 || neighbors > 64) {
-    print_error("Invalid parameter: neighbors = %d, expected 1 to 64\n", neighbors);
+  if (neighbors < 0 || neighbors > 64) {
+    print_error("Invalid parameter: neighbors = %d, expected 0 (from the noise ratio) to 64\n", neighbors);
     return 1;
   }
   const bool quiet = find_switch(argc, argv, "-quiet");
@@ -294,6 +295,9 @@ main(int argc, char** argv)
   if (r.untangled.initial_triangles > 0)
     print_info("  self-intersecting triangles: %zu, after %d untangle passes %zu\n", r.untangled.initial_triangles,
                r.untangled.passes, r.untangled.final_triangles);
+  if (neighbors == 0)
+    print_info("  attraction to the mean of %d nearest points (noise ratio %.2f, -neighbors 0)\n",
+               simplex.getUsedNeighbors(), simplex.getNoiseRatio());
   if (simplex.getRemovedOutliers() > 0)
     print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), outliers);
   if (r.num_omitted_faces > 0)

@@ -86,13 +86,18 @@ public:
   /** \brief Weight of the data-to-mesh attraction, 0 = the paper's vertex-to-data force only (default 1). */
   inline void setDataAttraction(double w) { params_.data_attraction = w; }
   inline double getDataAttraction() const { return params_.data_attraction; }
-  /** \brief Attract each vertex to the mean of its k nearest data points (default 4; 1 = the
-    *  closest point, as in the paper). Only with the default search (no setSearchMethod).
+  /** \brief Attract each vertex to the mean of its k nearest data points; 1 = the closest point,
+    *  as in the paper; 0 (default) = chosen from the data's noise ratio (pcl_simplex/core/noise.h:
+    *  4 on clean scans, up to 32 on noisy ones). Only with the default search (no setSearchMethod).
     *  A larger k averages more noise but biases the fit: the mean of k points lies inside a curved
-    *  surface, and on thin parts it mixes both sides (bunny ears; 10,000 vertices: Chamfer-L1
+    *  surface, and on thin parts it mixes both sides (clean bunny, 10,000 vertices: Chamfer-L1
     *  3.55e-4 with 4, 3.88e-4 with 8, 5.8e-4 with 16). */
   inline void setNeighbors(int k) { neighbors_ = k; }
   inline int getNeighbors() const { return neighbors_; }
+  /** \brief k used by the last reconstruction (0 when the user's search or query was used). */
+  inline int getUsedNeighbors() const { return used_neighbors_; }
+  /** \brief Noise ratio estimated by the last reconstruction (only when setNeighbors(0); else 0). */
+  inline double getNoiseRatio() const { return noise_ratio_; }
   /** \brief Ignore isolated points: those whose 8th nearest neighbour is farther than factor x the
     *  median 8th-neighbour distance (pcl_simplex/core/outliers.h); 0 keeps every point (default 3).
     *  Not applied with setClosestPointQuery (the query indexes every finite point). */
@@ -167,7 +172,9 @@ protected:
 private:
   pcl_simplex::ReconstructionParams params_;
   bool output_polygons_ = false;
-  int neighbors_ = 4;
+  int neighbors_ = 0;
+  int used_neighbors_ = 0;
+  double noise_ratio_ = 0.0;
   double outlier_factor_ = 3.0;
   std::size_t removed_outliers_ = 0;
   std::shared_ptr<pcl_simplex::SimplexMesh> initial_;

@@ -12,6 +12,7 @@ add_library(pcl_simplex_core
   reconstruction.cpp
   missing_data.cpp
   outliers.cpp
+  noise.cpp
   untangle.cpp
   topology_operators.cpp
   adaptation.cpp

@@ -138,6 +138,53 @@ TEST(SimplexMeshReconstruction, IgnoresScatteredOutliers)
   EXPECT_TRUE(mesh.polygons.empty());
 }
 
+TEST(SimplexMeshReconstruction, NoisyDataIsAveragedOverMoreNeighbours)
+{
+  const float R = 0.5f;
+  auto clean = sphereCloud<pcl::PointXYZ>(6000, R);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr noisy(new pcl::PointCloud<pcl::PointXYZ>(*clean));
+  std::mt19937 rng(4);
+  std::normal_distribution<float> g(0.f, 0.012f); // about one point spacing
+  for (auto& p : *noisy) {
+    p.x += g(rng);
+    p.y += g(rng);
+    p.z += g(rng);
+  }
+  auto meanRadialError = [R](const pcl::PolygonMesh& mesh) {
+    double sum = 0.0;
+    const auto v = verticesOf(mesh);
+    for (const auto& p : v)
+      sum += std::abs(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - R);
+    return sum / static_cast<double>(std::max<std::size_t>(1, v.size()));
+  };
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  EXPECT_EQ(s.getNeighbors(), 0); // chosen from the data by default
+  s.setInputCloud(clean);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  EXPECT_EQ(s.getUsedNeighbors(), 4);
+  EXPECT_LT(s.getNoiseRatio(), 0.25);
+  s.setInputCloud(noisy);
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  EXPECT_GT(s.getNoiseRatio(), 0.4);
+  EXPECT_GT(s.getUsedNeighbors(), 8);
+  const double automatic = meanRadialError(mesh);
+  s.setNeighbors(4);
+  s.reconstruct(mesh);
+  EXPECT_EQ(s.getUsedNeighbors(), 4);
+  EXPECT_DOUBLE_EQ(s.getNoiseRatio(), 0.0);
+  EXPECT_LT(automatic, meanRadialError(mesh));
+  s.setNeighbors(-1);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+  s.setNeighbors(65);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+}
+
 TEST(SimplexMeshReconstruction, PolygonOutputAndCloudOverload)
 {
   auto cloud = sphereCloud<pcl::PointXYZ>(2000, 1.0f);

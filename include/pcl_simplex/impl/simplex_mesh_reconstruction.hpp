@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/noise.h>
 #include <pcl_simplex/core/outliers.h>
 #include <pcl_simplex/flann_closest_point.h>
 #include <pcl_simplex/intersection_finder.h>
@@ -71,6 +72,8 @@ SimplexMeshReconstruction<PointInT>::fit()
     // Isolated points (a user's closest-point query indexes all finite points: keep them all then,
     // so that both agree).
     removed_outliers_ = 0;
+    used_neighbors_ = 0;
+    noise_ratio_ = 0.0;
     if (outlier_factor_ != 0.0) {
       pcl_simplex::checkIsolatedPointParameters(kOutlierNeighbors, outlier_factor_);
       if (!query_) {
@@ -106,8 +109,17 @@ SimplexMeshReconstruction<PointInT>::fit()
       query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
     }
     else {
+      if (neighbors_ < 0 || neighbors_ > 64)
+        throw pcl_simplex::InvalidInputError("neighbours = " + std::to_string(neighbors_) +
+                                             ", expected 0 (from the noise ratio) to 64");
+      int k = neighbors_;
+      if (k == 0) {
+        noise_ratio_ = pcl_simplex::estimateNoiseRatio(points);
+        k = pcl_simplex::neighborsForNoise(noise_ratio_);
+      }
       auto flann = std::make_unique<pcl_simplex::FlannClosestPoint>(points);
-      flann->setNeighbors(neighbors_);
+      flann->setNeighbors(k);
+      used_neighbors_ = k;
       query = std::move(flann);
     }
     const pcl_simplex::ClosestPointQuery& active = query_ ? *query_ : *query;

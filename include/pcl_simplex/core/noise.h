@@ -1,0 +1,44 @@
+/**
+ * \file noise.h
+ * \brief How noisy the data is, relative to its sampling, and how many points to average.
+ *
+ * The external force pulls a vertex toward the mean of its k nearest data points. Averaging more
+ * points cancels more noise but biases the fit: the mean of k points lies inside a curved surface
+ * and, on thin parts, mixes both sides. The right k depends on the noise relative to the spacing:
+ *
+ *   noise ratio = median over points of (RMS distance of the point's k nearest neighbours to
+ *                 their least-squares plane) / (median nearest-neighbour distance)
+ *
+ * Measured (k = 16): the 10 merged bunny scans 0.21, a sampled torus 0.09; with Gaussian noise of
+ * 0.25 / 0.5 / 1 % of the diagonal added: bunny 0.64 / 0.81 / 0.90, torus 0.50 / 0.73.
+ * Best mean-of-k on those inputs (robustness sweep, Chamfer-L1): clean bunny 4 (3.55e-4 at 10,000
+ * vertices; 8: 3.88e-4, 16: 5.8e-4); 0.25 % noise 16 (bunny 7.4e-4 against 8.8e-4 with 4, torus
+ * 7.4e-4 against 1.7e-3); 1 % noise 32 (bunny 3.5e-3 against 4.3e-3 with 16).
+ */
+#pragma once
+
+#include <pcl_simplex/core/types.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace pcl_simplex {
+
+/** \brief Noise ratio of the data (see the file documentation), over a deterministic sample of at
+  *  most max_samples points (every n-th point).
+  * \param[in] points the data (finite)
+  * \param[in] k neighbours of the plane fit, 3 to 64
+  * \return 0 when there are at most k points or the spacing is 0 (all sampled points duplicated)
+  * \throw InvalidInputError on a non-finite point, k out of range or max_samples = 0 */
+double estimateNoiseRatio(const std::vector<Vec3>& points, int k = 16, std::size_t max_samples = 2000);
+
+/** \brief Number of nearest points the external force averages for a noise ratio: 4 up to 0.25,
+  *  then 4 + 40 (ratio - 0.25), rounded, at most 32 (fitted to the measurements above).
+  *  A non-finite or negative ratio gives 4. */
+int neighborsForNoise(double ratio);
+
+/** \brief Smallest eigenvalue of the symmetric 3x3 matrix [a00 a01 a02; a01 a11 a12; a02 a12 a22]
+  *  (closed form, Smith 1961). */
+double smallestSymmetricEigenvalue(double a00, double a01, double a02, double a11, double a12, double a22);
+
+} // namespace pcl_simplex

@@ -1,0 +1,95 @@
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/noise.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace pcl_simplex;
+
+namespace {
+
+/** n points evenly spread on the sphere of radius R (Fibonacci lattice), plus Gaussian noise sigma. */
+std::vector<Vec3>
+noisySphere(int n, double R, double sigma, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> pts;
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), a = golden * i;
+    pts.push_back(Vec3{R * r * std::cos(a), R * r * std::sin(a), R * z} + sigma * Vec3{g(rng), g(rng), g(rng)});
+  }
+  return pts;
+}
+
+} // namespace
+
+TEST(Noise, SmallestEigenvalueOfSymmetricMatrices)
+{
+  EXPECT_DOUBLE_EQ(smallestSymmetricEigenvalue(3, 0, 0, 1, 0, 2), 1.0);
+  // R diag(1, 2, 5) R^T with R a rotation about (1, 1, 1) by 0.7 rad: smallest eigenvalue 1.
+  const double c = std::cos(0.7), s = std::sin(0.7), t = 1 - c;
+  const Vec3 u = Vec3{1, 1, 1} / std::sqrt(3.0);
+  const double R[3][3] = {{c + u.x * u.x * t, u.x * u.y * t - u.z * s, u.x * u.z * t + u.y * s},
+                          {u.y * u.x * t + u.z * s, c + u.y * u.y * t, u.y * u.z * t - u.x * s},
+                          {u.z * u.x * t - u.y * s, u.z * u.y * t + u.x * s, c + u.z * u.z * t}};
+  const double d[3] = {1, 2, 5};
+  double A[3][3] = {};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        A[i][j] += R[i][k] * d[k] * R[j][k];
+  EXPECT_NEAR(smallestSymmetricEigenvalue(A[0][0], A[0][1], A[0][2], A[1][1], A[1][2], A[2][2]), 1.0, 1e-12);
+  // Nearly planar covariance: the small eigenvalue keeps its relative precision.
+  EXPECT_NEAR(smallestSymmetricEigenvalue(1, 0.5, 0, 1, 0, 1e-8), 1e-8, 1e-14);
+  EXPECT_NEAR(smallestSymmetricEigenvalue(2, 2, 2, 2, 2, 2), 0.0, 1e-12); // rank one
+}
+
+TEST(Noise, RatioIsZeroOnAPlaneAndSmallOnASmoothSurface)
+{
+  std::vector<Vec3> grid;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j)
+      grid.push_back({0.1 * i, 0.1 * j, 2.0});
+  EXPECT_NEAR(estimateNoiseRatio(grid), 0.0, 1e-6);
+  const double clean = estimateNoiseRatio(noisySphere(20000, 1.0, 0.0, 1));
+  EXPECT_GT(clean, 0.0);
+  EXPECT_LT(clean, 0.05); // curvature only: 16 neighbours span ~2 % of the radius
+  EXPECT_EQ(neighborsForNoise(clean), 4);
+}
+
+TEST(Noise, RatioGrowsWithTheNoiseAndRaisesTheNeighbours)
+{
+  // Spacing of 20,000 points on the unit sphere: ~0.025.
+  double last = 0.0;
+  for (double sigma : {0.003, 0.006, 0.012, 0.025}) {
+    const double ratio = estimateNoiseRatio(noisySphere(20000, 1.0, sigma, 2));
+    EXPECT_GT(ratio, last) << "sigma " << sigma;
+    last = ratio;
+  }
+  EXPECT_GT(last, 0.5);
+  EXPECT_GE(neighborsForNoise(last), 16);
+}
+
+TEST(Noise, NeighboursRuleAndBadInput)
+{
+  EXPECT_EQ(neighborsForNoise(0.0), 4);
+  EXPECT_EQ(neighborsForNoise(0.25), 4);
+  EXPECT_EQ(neighborsForNoise(0.55), 16);
+  EXPECT_EQ(neighborsForNoise(5.0), 32);
+  EXPECT_EQ(neighborsForNoise(std::nan("")), 4);
+  EXPECT_EQ(neighborsForNoise(-1.0), 4);
+  EXPECT_EQ(estimateNoiseRatio({{0, 0, 0}, {1, 0, 0}}), 0.0); // too few points
+  std::vector<Vec3> same(100, Vec3{1, 2, 3});
+  EXPECT_EQ(estimateNoiseRatio(same), 0.0); // zero spacing
+  std::vector<Vec3> pts = noisySphere(500, 1.0, 0.0, 3);
+  EXPECT_THROW(estimateNoiseRatio(pts, 2), InvalidInputError);
+  EXPECT_THROW(estimateNoiseRatio(pts, 65), InvalidInputError);
+  EXPECT_THROW(estimateNoiseRatio(pts, 16, 0), InvalidInputError);
+  pts[7].y = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(estimateNoiseRatio(pts), InvalidInputError);
+}
