@@ -24,6 +24,11 @@ run() { # name file options...
   run "uniform levels, no adaptation" uniform_15680 -vertices 980 -gamma 0 -refine 0
   run "adaptation + refinement" adaptive_15680 -max_vertices 15680
   run "adaptation + refinement" adaptive_10000 -max_vertices 10000
+  # The same budget from other starts: the schedule is chaotic in its details, so one run says
+  # little about the spread.
+  run "adaptation + refinement, other start" adaptive_10000_980 -max_vertices 10000 -vertices 980
+  run "adaptation + refinement, other start" adaptive_10000_720 -max_vertices 10000 -vertices 720
+  run "adaptation + refinement, other start" adaptive_10000_320 -max_vertices 10000 -vertices 320
 } > "$OUT/adaptivity.runs"
 python3 - "$OUT" <<'PY'
 import json, sys
@@ -39,6 +44,10 @@ for row in open(f"{out}/adaptivity.runs"):
 keys = list(chamfer)
 lines.append("")
 lines.append("adaptive / uniform Chamfer-L1 at the same vertex count: %.2f" % (chamfer[keys[1]] / chamfer[keys[0]]))
+at10k = [chamfer[k] for k in keys if "-max_vertices 10000" in k]
+lines.append("")
+lines.append("adaptive at 10,000 vertices over %d starts: Chamfer-L1 mean %.3e, max %.3e" %
+             (len(at10k), sum(at10k) / len(at10k), max(at10k)))
 open(f"{out}/adaptivity.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY

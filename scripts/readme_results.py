@@ -18,8 +18,8 @@ def table(path, keep_text=False):
     if keep_text:
         return text.strip()
     rows = [line for line in text.splitlines() if line.startswith("|")]
-    notes = [line for line in text.splitlines() if line.startswith("simplex /") or line.startswith("adaptive /")]
-    return "\n".join(rows) + ("\n\n" + "\n".join(notes) if notes else "")
+    notes = [line for line in text.splitlines() if line.startswith("simplex /") or line.startswith("adaptive")]
+    return "\n".join(rows) + ("\n\n" + "\n\n".join(notes) if notes else "")
 
 
 def compare_table():
@@ -45,7 +45,7 @@ consistent normals. Metrics from `pcl_simplex_evaluate` against `bun_zipper.ply`
 "vertices" counts the output triangle mesh: pcl_simplex's 20,000 simplex vertices plus one point
 per face for the triangle fans, minus the faces left out under the bunny where no scan saw it
 (`bun_zipper.ply` itself is open there; `-open_missing 0` gives a watertight surface, measured
-once: Chamfer-L1 3.63e-4, HD95 1.07e-3, no self-intersection). The boundary edges of pcl_simplex are those deliberate openings only; it has no
+once: Chamfer-L1 3.28e-4, HD95 8.9e-4, no self-intersection). The boundary edges of pcl_simplex are those deliberate openings only; it has no
 non-manifold edge and no self-intersection.
 
 ### All PCL methods on the bunny (`scripts/bench_compare.sh`, one run)
@@ -92,7 +92,9 @@ pcl_simplex is "not watertight" in every case only because it leaves out the fac
 no data (under the bunny, the torus's hole that the initial sphere spans, missing scans); it is in
 one piece (except with 10 % outliers on the torus) and has no non-manifold edge. Isolated points
 are ignored (`-outliers 3`), so uniform outliers barely change its result, where Poisson degrades
-tenfold. Under strong noise all three methods degrade alike.
+tenfold. On noisy inputs the external force averages more points (the noise ratio of
+`core/noise.h` picks 14–28 of them here instead of 4), which keeps pcl_simplex ahead at every noise
+level (at 1 % noise its Chamfer-L1 is 26 % below the next method on the bunny, 38 % on the torus).
 
 ### Throughput (`scripts/bench_throughput.sh`)
 
