@@ -295,7 +295,7 @@ main(int argc, char** argv)
   if (r.untangled.initial_triangles > 0)
     print_info("  self-intersecting triangles: %zu, after %d untangle passes %zu\n", r.untangled.initial_triangles,
                r.untangled.passes, r.untangled.final_triangles);
-  if (neighbors == 0)
+  if (neighbors == 0 && simplex.getUsedNeighbors() > 0) // not with the organized query
     print_info("  attraction to the mean of %d nearest points (noise ratio %.2f, -neighbors 0)\n",
                simplex.getUsedNeighbors(), simplex.getNoiseRatio());
   if (simplex.getRemovedOutliers() > 0)
