@@ -389,6 +389,20 @@ bumpDensityRatio(const SimplexMesh& m)
   return static_cast<double>(near_bump) / std::max(1, far_side);
 }
 
+/** Schedule of the coarsening tests on bumpySpherePoints(6000, 21): a 180-vertex start, a fine
+  * refinement threshold, coarsening off (the tests turn it on). */
+ReconstructionParams
+coarseningParams(int max_vertices)
+{
+  ReconstructionParams p;
+  p.initial_vertices = 180;
+  p.max_vertices = max_vertices;
+  p.iterations = 100;
+  p.refine = 0.002;
+  p.coarsen = 0.0;
+  return p;
+}
+
 } // namespace
 
 TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
@@ -416,12 +430,7 @@ TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
   // refinement spends them on the bump.
   const std::vector<Vec3> pts = bumpySpherePoints(6000, 21);
   BruteForceClosestPoint data(pts);
-  ReconstructionParams p;
-  p.initial_vertices = 180;
-  p.max_vertices = 600;
-  p.iterations = 100;
-  p.refine = 0.002;
-  p.coarsen = 0.0;
+  ReconstructionParams p = coarseningParams(600);
   const ReconstructionResult plain = reconstructSurface(pts, data, p);
   p.coarsen = 100.0; // the far side's faces (criterion ~ area x curvature of a coarse unit sphere) qualify
   p.coarsen_cycles = 6;
@@ -442,11 +451,7 @@ TEST(Reconstruction, CoarseningCyclesStopWhenTheyNoLongerPay)
   // bumpy sphere stops after a few, and the cycles it ran still moved vertices to the bump.
   const std::vector<Vec3> pts = bumpySpherePoints(6000, 21);
   BruteForceClosestPoint data(pts);
-  ReconstructionParams p;
-  p.initial_vertices = 180;
-  p.iterations = 100;
-  p.refine = 0.002;
-  p.max_vertices = 1500;
+  ReconstructionParams p = coarseningParams(1500);
   p.coarsen = 100.0;
   p.coarsen_cycles = 200; // without the 2 % rule: 200 cycles, 17,000 vertices removed
   p.refine_passes = 400;
