@@ -1,9 +1,15 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/simplex_mesh.h>
 
+#include <atomic>
 #include <sstream>
 
 namespace pcl_simplex {
+
+namespace {
+/** Source of revisions: one counter for every mesh of the process, so two meshes never share one. */
+std::atomic<std::uint64_t> g_revision{0};
+} // namespace
 
 namespace detail {
 void
@@ -49,6 +55,61 @@ SimplexMesh::fromNeighbors(const std::vector<Vec3>& positions,
     m.setBoundary(m.faceOf(dart(VertexId(seed[0]), static_cast<int>(seed[1]))), true);
   }
   return m;
+}
+
+void
+SimplexMesh::throwPropertyExists(const std::string& name)
+{
+  throw InvalidInputError("a property called '" + name + "' exists already");
+}
+
+void
+SimplexMesh::throwPropertyType(const std::string& name)
+{
+  throw InvalidInputError("the property '" + name + "' exists with another value type");
+}
+
+void
+SimplexMesh::touch()
+{
+  revision_ = ++g_revision;
+}
+
+void
+SimplexMesh::inheritProperties(const SimplexMesh& source, const std::vector<std::uint32_t>& vertex_parent,
+                               const std::vector<std::uint32_t>& face_parent, bool carry_darts)
+{
+  PCL_SIMPLEX_CHECK(vertex_parent.size() == vertexCapacity() && face_parent.size() == faceCapacity(),
+                    "inheritProperties: one parent per vertex and face slot expected");
+  vertex_props_ = source.vertex_props_.cloneEmpty(vertexCapacity());
+  face_props_ = source.face_props_.cloneEmpty(faceCapacity());
+  dart_props_ = source.dart_props_.cloneEmpty(3 * vertexCapacity());
+  for (std::size_t v = 0; v < vertex_parent.size(); ++v) {
+    const std::uint32_t p = vertex_parent[v];
+    if (p == kInvalidIndex || !source.isAlive(VertexId(p)))
+      continue;
+    vertex_props_.copyFrom(source.vertex_props_, p, v);
+    if (carry_darts)
+      for (std::uint32_t i = 0; i < 3; ++i)
+        dart_props_.copyFrom(source.dart_props_, 3 * p + i, 3 * v + i);
+  }
+  for (std::size_t f = 0; f < face_parent.size(); ++f) {
+    const std::uint32_t p = face_parent[f];
+    if (p != kInvalidIndex && source.isAlive(FaceId(p)))
+      face_props_.copyFrom(source.face_props_, p, f);
+  }
+}
+
+bool
+SimplexMesh::isLiveDart(DartId d) const
+{
+  if (!d.isValid() || d.idx() >= twin_.size() || !isAlive(vertexOf(d)))
+    return false;
+  const std::uint32_t t = twin_[d.idx()];
+  if (t == kInvalidIndex || t >= twin_.size() || !isAlive(VertexId(t / 3)))
+    return false;
+  const std::uint32_t f = dart_face_[d.idx()];
+  return f != kInvalidIndex && isAlive(FaceId(f));
 }
 
 int
@@ -116,10 +177,12 @@ SimplexMesh::addVertex(const Vec3& p)
     free_vertices_.pop_back();
     position_[v] = p;
     vertex_alive_[v] = 1;
-    for (int i = 0; i < 3; ++i) {
+    for (std::uint32_t i = 0; i < 3; ++i) {
       twin_[3 * v + i] = kInvalidIndex;
       dart_face_[3 * v + i] = kInvalidIndex;
+      dart_props_.reset(3 * v + i);
     }
+    vertex_props_.reset(v);
   }
   else {
     v = static_cast<std::uint32_t>(position_.size());
@@ -127,8 +190,11 @@ SimplexMesh::addVertex(const Vec3& p)
     vertex_alive_.push_back(1);
     twin_.insert(twin_.end(), 3, kInvalidIndex);
     dart_face_.insert(dart_face_.end(), 3, kInvalidIndex);
+    vertex_props_.resize(position_.size());
+    dart_props_.resize(twin_.size());
   }
   ++num_vertices_;
+  touch();
   return VertexId(v);
 }
 
@@ -143,6 +209,7 @@ SimplexMesh::removeVertex(VertexId v)
   }
   free_vertices_.push_back(v.idx());
   --num_vertices_;
+  touch();
 }
 
 void
@@ -151,6 +218,7 @@ SimplexMesh::setTwin(DartId a, DartId b)
   PCL_SIMPLEX_CHECK(a != b, "setTwin: a dart cannot be its own twin");
   twin_[a.idx()] = b.idx();
   twin_[b.idx()] = a.idx();
+  touch();
 }
 
 FaceId
@@ -162,12 +230,14 @@ SimplexMesh::addFace(DartId d, bool boundary)
     free_faces_.pop_back();
     face_alive_[f] = 1;
     face_boundary_[f] = boundary ? 1 : 0;
+    face_props_.reset(f);
   }
   else {
     f = static_cast<std::uint32_t>(face_dart_.size());
     face_dart_.push_back(kInvalidIndex);
     face_alive_.push_back(1);
     face_boundary_.push_back(boundary ? 1 : 0);
+    face_props_.resize(face_dart_.size());
   }
   ++num_faces_;
   if (boundary)
@@ -187,6 +257,7 @@ SimplexMesh::removeFace(FaceId f)
   face_dart_[f.idx()] = kInvalidIndex;
   free_faces_.push_back(f.idx());
   --num_faces_;
+  touch();
 }
 
 void
@@ -201,6 +272,7 @@ SimplexMesh::assignFace(FaceId f, DartId start)
     d = faceNext(d);
     PCL_SIMPLEX_CHECK(++steps <= twin_.size(), "assignFace: orbit does not close");
   } while (d != start);
+  touch();
 }
 
 void
@@ -215,6 +287,7 @@ SimplexMesh::setBoundary(FaceId f, bool boundary)
     ++num_boundary_faces_;
   else
     --num_boundary_faces_;
+  touch();
 }
 
 IndexMaps
@@ -263,6 +336,15 @@ SimplexMesh::compact()
   face_alive_.assign(nf, 1);
   free_vertices_.clear();
   free_faces_.clear();
+  vertex_props_.remap(maps.vertex, nv);
+  face_props_.remap(maps.face, nf);
+  std::vector<std::uint32_t> dart_map(3 * maps.vertex.size(), kInvalidIndex);
+  for (std::size_t v = 0; v < maps.vertex.size(); ++v)
+    if (maps.vertex[v] != kInvalidIndex)
+      for (std::uint32_t i = 0; i < 3; ++i)
+        dart_map[3 * v + i] = 3 * maps.vertex[v] + i;
+  dart_props_.remap(dart_map, 3 * static_cast<std::size_t>(nv));
+  touch();
   return maps;
 }
 

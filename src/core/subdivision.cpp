@@ -33,7 +33,23 @@ subdivide(const SimplexMesh& mesh)
     fine.triangles.push_back({ca, bc, t[2]});
     fine.triangles.push_back({ab, bc, ca});
   }
-  return dualOfTriangles(fine);
+  SimplexMesh out = dualOfTriangles(fine);
+  // Properties: fine vertex 4 t + k is a child of the t-th live vertex (the t-th dual triangle);
+  // fine face k < F is the k-th live face (the k-th dual corner); the faces of the old edges
+  // (one per midpoint) take the defaults.
+  std::vector<std::uint32_t> live_vertices, live_faces;
+  for (VertexId v : mesh.vertices())
+    live_vertices.push_back(v.idx());
+  for (FaceId f : mesh.faces())
+    live_faces.push_back(f.idx());
+  std::vector<std::uint32_t> vertex_parent(out.vertexCapacity(), kInvalidIndex);
+  for (std::size_t v = 0; v < vertex_parent.size(); ++v)
+    vertex_parent[v] = live_vertices[v / 4];
+  std::vector<std::uint32_t> face_parent(out.faceCapacity(), kInvalidIndex);
+  for (std::size_t f = 0; f < face_parent.size() && f < live_faces.size(); ++f)
+    face_parent[f] = live_faces[f];
+  out.inheritProperties(mesh, vertex_parent, face_parent);
+  return out;
 }
 
 } // namespace pcl_simplex

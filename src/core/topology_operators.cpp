@@ -11,15 +11,7 @@ namespace {
 bool
 isLiveDart(const SimplexMesh& mesh, DartId d)
 {
-  if (!d.isValid() || d.idx() >= mesh.rawTwin().size())
-    return false;
-  if (!mesh.isAlive(SimplexMesh::vertexOf(d)))
-    return false;
-  const std::uint32_t t = mesh.rawTwin()[d.idx()];
-  if (t == kInvalidIndex || t >= mesh.rawTwin().size() || !mesh.isAlive(VertexId(t / 3)))
-    return false;
-  const std::uint32_t f = mesh.rawDartFace()[d.idx()];
-  return f != kInvalidIndex && mesh.isAlive(FaceId(f));
+  return mesh.isLiveDart(d);
 }
 
 /** Head of dart d (the neighbour it points to). */

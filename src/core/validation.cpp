@@ -27,7 +27,7 @@ computeTopology(const SimplexMesh& mesh)
   t.edges = mesh.numEdges();
   t.faces = mesh.numSurfaceFaces();
   t.boundaries = mesh.numBoundaryFaces();
-  const auto& twin = mesh.rawTwin();
+  const auto& twin = mesh.rawTwin(); // the validator's own view: tolerates broken twins
   std::vector<std::uint32_t> parent(mesh.vertexCapacity());
   std::iota(parent.begin(), parent.end(), 0u);
   for (VertexId v : mesh.vertices())
@@ -184,6 +184,16 @@ validate(const SimplexMesh& mesh, std::size_t max_problems)
     problem("Euler characteristic V - E + F = " + std::to_string(t.euler_characteristic) + " with C = " +
             std::to_string(t.components) + ", b = " + std::to_string(t.boundaries) +
             " gives no integer genus >= 0 (2g = " + std::to_string(twice_genus) + ")");
+
+  // 6. Properties follow the elements.
+  auto sizes = [&](const PropertyContainer& c, std::size_t expected, const char* kind) {
+    if (c.size() != expected)
+      problem(std::string(kind) + " properties have " + std::to_string(c.size()) + " slots, expected " +
+              std::to_string(expected));
+  };
+  sizes(mesh.vertexProperties(), mesh.vertexCapacity(), "vertex");
+  sizes(mesh.faceProperties(), mesh.faceCapacity(), "face");
+  sizes(mesh.dartProperties(), 3 * mesh.vertexCapacity(), "dart");
   return report;
 }
 

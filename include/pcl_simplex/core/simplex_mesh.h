@@ -42,6 +42,22 @@
  * Removed vertices and faces are tombstoned (alive flag cleared) and their slots recycled by later
  * additions; iteration skips them. compact() renumbers densely and returns the old -> new maps.
  *
+ * ## Properties
+ *
+ * Per-element data lives in named properties attached to the mesh (property.h): vertex
+ * properties ("v:..."), face properties ("f:...") and dart properties ("d:...", three per vertex
+ * slot). The mesh keeps them in step: addVertex()/addFace() give a new or recycled slot each
+ * property's default value (a vertex's three darts too), compact() moves values with their
+ * elements, and every topology operator is built on these primitives, so no operator, present or
+ * future, can leave a property out of step. The sizes equal vertexCapacity(), faceCapacity() and
+ * 3 x vertexCapacity() at all times (checked by validate()).
+ *
+ * ## Revision
+ *
+ * revision() changes with every change of connectivity (never with positions alone) and is
+ * unique across all meshes of the process, so a cache of derived connectivity data (rigidity
+ * neighbourhoods, contour slots) stamped with it is valid exactly while the revision is the same.
+ *
  * ## Invariants (checked by validate())
  *  1. twin is an involution without fixed points on live darts, and maps live darts to live darts;
  *  2. no loops, and the three neighbours of a vertex are distinct;
@@ -52,13 +68,25 @@
  */
 #pragma once
 
+#include <pcl_simplex/core/property.h>
 #include <pcl_simplex/core/types.h>
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pcl_simplex {
+
+/** \brief Handle of a vertex property (see property.h). */
+template <class T>
+using VertexProperty = Property<VertexId, T>;
+/** \brief Handle of a face property. */
+template <class T>
+using FaceProperty = Property<FaceId, T>;
+/** \brief Handle of a dart property. */
+template <class T>
+using DartProperty = Property<DartId, T>;
 
 /** \brief Old -> new index maps returned by SimplexMesh::compact() (kInvalidIndex for removed). */
 struct IndexMaps
@@ -114,6 +142,9 @@ public:
   DartId facePrev(DartId d) const { return twin(rotCcw(d)); }
   /** \brief Head vertex of dart d (the neighbour it points to). */
   VertexId headOf(DartId d) const { return vertexOf(twin(d)); }
+  /** \brief True when d is a dart of a live vertex with a live twin and a live face (any value of
+    *  d is accepted, also out of range or unset). */
+  bool isLiveDart(DartId d) const;
   /** \brief Face on the left of dart d. */
   FaceId faceOf(DartId d) const { return FaceId(dart_face_[d.idx()]); }
 
@@ -152,6 +183,93 @@ public:
   Range<VertexId> vertices() const;
   Range<FaceId> faces() const;
 
+  // ---- properties ---------------------------------------------------------------------
+  /** \brief Add a vertex property; its slots hold default_value. \throw InvalidInputError when the
+    *  name is taken. */
+  template <class T>
+  VertexProperty<T> addVertexProperty(const std::string& name, const T& default_value = T())
+  {
+    return VertexProperty<T>(addTo<T>(vertex_props_, name, default_value));
+  }
+  /** \brief The vertex property called name with values of type T; an invalid handle if none. */
+  template <class T>
+  VertexProperty<T> getVertexProperty(const std::string& name) const
+  {
+    return VertexProperty<T>(vertex_props_.get<T>(name));
+  }
+  /** \brief The vertex property called name, added with default_value if it does not exist.
+    *  \throw InvalidInputError when the name exists with another value type. */
+  template <class T>
+  VertexProperty<T> vertexProperty(const std::string& name, const T& default_value = T())
+  {
+    return VertexProperty<T>(getOrAdd<T>(vertex_props_, name, default_value));
+  }
+  template <class T>
+  void removeVertexProperty(VertexProperty<T>& p)
+  {
+    vertex_props_.remove(p.array());
+    p = VertexProperty<T>();
+  }
+  /** \brief Face properties, as the vertex properties. */
+  template <class T>
+  FaceProperty<T> addFaceProperty(const std::string& name, const T& default_value = T())
+  {
+    return FaceProperty<T>(addTo<T>(face_props_, name, default_value));
+  }
+  template <class T>
+  FaceProperty<T> getFaceProperty(const std::string& name) const
+  {
+    return FaceProperty<T>(face_props_.get<T>(name));
+  }
+  template <class T>
+  FaceProperty<T> faceProperty(const std::string& name, const T& default_value = T())
+  {
+    return FaceProperty<T>(getOrAdd<T>(face_props_, name, default_value));
+  }
+  template <class T>
+  void removeFaceProperty(FaceProperty<T>& p)
+  {
+    face_props_.remove(p.array());
+    p = FaceProperty<T>();
+  }
+  /** \brief Dart properties (three slots per vertex slot), as the vertex properties. */
+  template <class T>
+  DartProperty<T> addDartProperty(const std::string& name, const T& default_value = T())
+  {
+    return DartProperty<T>(addTo<T>(dart_props_, name, default_value));
+  }
+  template <class T>
+  DartProperty<T> getDartProperty(const std::string& name) const
+  {
+    return DartProperty<T>(dart_props_.get<T>(name));
+  }
+  template <class T>
+  DartProperty<T> dartProperty(const std::string& name, const T& default_value = T())
+  {
+    return DartProperty<T>(getOrAdd<T>(dart_props_, name, default_value));
+  }
+  template <class T>
+  void removeDartProperty(DartProperty<T>& p)
+  {
+    dart_props_.remove(p.array());
+    p = DartProperty<T>();
+  }
+  /** \brief The containers themselves (names, sizes; for the validator and for builders that
+    *  carry properties from one mesh to another). */
+  const PropertyContainer& vertexProperties() const { return vertex_props_; }
+  const PropertyContainer& faceProperties() const { return face_props_; }
+  const PropertyContainer& dartProperties() const { return dart_props_; }
+  /** \brief Give this mesh the property arrays of source (names, types, defaults), each slot
+    *  carrying the value of its parent in source: vertex_parent[v] (a vertex id of source, or
+    *  kInvalidIndex for the default), face_parent[f] likewise; dart slots carry the darts of the
+    *  parent vertex when carry_darts (same slot order), the default otherwise. Replaces the
+    *  properties this mesh had. Used by the operators that build a new mesh from an old one. */
+  void inheritProperties(const SimplexMesh& source, const std::vector<std::uint32_t>& vertex_parent,
+                         const std::vector<std::uint32_t>& face_parent, bool carry_darts = false);
+
+  /** \brief Changes with every change of connectivity; unique across meshes (see the file doc). */
+  std::uint64_t revision() const { return revision_; }
+
   // ---- low-level mutation (used by builders and topology operators) -------------------
   /** \brief Add a vertex with unset darts (twin = kInvalidIndex); reuses a dead slot. */
   VertexId addVertex(const Vec3& p);
@@ -170,7 +288,8 @@ public:
   /** \brief Renumber live vertices and faces densely; returns the old -> new maps. */
   IndexMaps compact();
 
-  /** \brief Raw arrays, for the validator and tests (twin, dart face, face dart). */
+  /** \brief Raw arrays, for the validator and its tests only (twin, dart face, face dart): every
+    *  algorithm goes through the accessors above. */
   const std::vector<std::uint32_t>& rawTwin() const { return twin_; }
   const std::vector<std::uint32_t>& rawDartFace() const { return dart_face_; }
   const std::vector<std::uint32_t>& rawFaceDart() const { return face_dart_; }
@@ -179,6 +298,27 @@ public:
   std::vector<std::uint32_t>& rawDartFaceForTesting() { return dart_face_; }
 
 private:
+  template <class T>
+  static PropertyArray<T>* addTo(PropertyContainer& c, const std::string& name, const T& default_value)
+  {
+    PropertyArray<T>* a = c.add<T>(name, default_value);
+    if (a == nullptr)
+      throwPropertyExists(name);
+    return a;
+  }
+  template <class T>
+  static PropertyArray<T>* getOrAdd(PropertyContainer& c, const std::string& name, const T& default_value)
+  {
+    if (PropertyArray<T>* a = c.get<T>(name))
+      return a;
+    if (c.find(name) != nullptr)
+      throwPropertyType(name);
+    return c.add<T>(name, default_value);
+  }
+  [[noreturn]] static void throwPropertyExists(const std::string& name);
+  [[noreturn]] static void throwPropertyType(const std::string& name);
+  void touch();
+
   std::vector<Vec3> position_;
   std::vector<std::uint32_t> twin_;      ///< 3 per vertex slot
   std::vector<std::uint32_t> dart_face_; ///< 3 per vertex slot: face on the left of the dart
@@ -191,6 +331,10 @@ private:
   std::size_t num_vertices_ = 0;
   std::size_t num_faces_ = 0;
   std::size_t num_boundary_faces_ = 0;
+  PropertyContainer vertex_props_;
+  PropertyContainer face_props_;
+  PropertyContainer dart_props_;
+  std::uint64_t revision_ = 0;
 };
 
 /** \brief Forward range over live handles (skips tombstones). */
