@@ -33,9 +33,7 @@ BM_DeformationStep(benchmark::State& state)
   const bool attraction = state.range(1) != 0;
   static const pcl_simplex::FlannClosestPoint query(ellipsoidData());
   pcl_simplex::SimplexMesh mesh = pcl_simplex::geodesicSphere(n, 1.2);
-  pcl_simplex::DeformationState deformation_state;
-  deformation_state.reset(mesh);
-  pcl_simplex::Deformer deformer(mesh, deformation_state);
+  pcl_simplex::Deformer deformer(mesh);
   pcl_simplex::DeformationParams params;
   params.distance = 0.2;
   params.data_attraction = attraction ? 1.0 : 0.0;

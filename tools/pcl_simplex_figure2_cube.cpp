@@ -80,12 +80,14 @@ main(int argc, char** argv)
   std::printf("|---|---|---|---|---|\n");
   for (double gamma : {0.0, 0.15, 0.20}) {
     pcl_simplex::ReconstructionParams p;
-    p.initial_vertices = vertices;
+    p.approach.initial_vertices = vertices;
     p.max_vertices = vertices;
-    p.refine = 0.0;
-    p.gamma = gamma;
-    p.min_rigidity = 1;
-    const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, query, p);
+    p.refinement.threshold = 0.0;
+    p.adaptation.gamma = gamma;
+    p.levels.min_rigidity = 1;
+    pcl_simplex::ReconstructionInputs inputs;
+    inputs.query = &query;
+    const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, p, inputs);
     int near = 0, inside = 0;
     for (pcl_simplex::VertexId v : r.mesh.vertices())
       (edgeDistance(r.mesh.position(v)) < band ? near : inside)++;

@@ -39,7 +39,9 @@ fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_si
     const pcl_simplex::ReconstructionParams& params, const std::string& out)
 {
   const auto t0 = std::chrono::steady_clock::now();
-  const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, query, params);
+  pcl_simplex::ReconstructionInputs inputs;
+  inputs.query = &query;
+  const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, params, inputs);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const pcl_simplex::TriangleMesh t = pcl_simplex::toTriangleMesh(r.mesh);
   pcl_simplex::eval::Mesh m;
@@ -83,15 +85,15 @@ main(int argc, char** argv)
     std::printf("%s: %zu valid samples\n", path.c_str(), points.size());
 
     pcl_simplex::ReconstructionParams before;
-    before.initial_vertices = 720;
+    before.approach.initial_vertices = 720;
     before.max_vertices = 720;
-    before.gamma = 0.0;
-    before.refine = 0.0;
+    before.adaptation.gamma = 0.0;
+    before.refinement.threshold = 0.0;
     pcl_simplex::ReconstructionParams after = before;
     after.max_vertices = 1700;
-    after.gamma = 0.06;
-    after.refine = 0.002;
-    after.refine_passes = 20;
+    after.adaptation.gamma = 0.06;
+    after.refinement.threshold = 0.002;
+    after.refinement.passes = 20;
     auto file = [&](const char* n) { return out_dir.empty() ? std::string() : out_dir + "/" + n; };
     const Row rows[] = {
         fit("720-vertex sphere, no adaptation (kd-tree)", points, *kdtree, before, file("fran_before.ply")),

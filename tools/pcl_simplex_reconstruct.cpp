@@ -34,42 +34,42 @@ printHelp(const char* name)
   print_error("Syntax is: %s input.{pcd,ply} output.{ply,vtk,obj} <options>\n", name);
   print_info("  Fits a closed 2-simplex mesh to the points (Delingette 1994). Normals are not needed.\n");
   print_info("  where options are:\n");
-  print_info("    -vertices N          : vertices of the initial sphere (default: %d)\n", d.initial_vertices);
+  print_info("    -vertices N          : vertices of the initial sphere (default: %d)\n", d.approach.initial_vertices);
   print_info("    -max_vertices N      : upper bound on the output vertices: uniform 4x levels, then adaptive refinement (default: %d)\n",
              d.max_vertices);
-  print_info("    -iterations N        : iteration cap of each deformation run (default: %d)\n", d.iterations);
-  print_info("    -alpha A             : internal-force gain in (0,1] (default: %g)\n", d.alpha);
-  print_info("    -beta B              : external-force gain in [0,1] (default: %g)\n", d.beta);
-  print_info("    -damping G           : damping in [0.1,1] (default: %g)\n", d.damping);
-  print_info("    -rigidity R          : rigidity (rings) of the first stage (default: %d)\n", d.rigidity);
-  print_info("    -min_rigidity R      : rigidity of the last level (default: %d)\n", d.min_rigidity);
+  print_info("    -iterations N        : iteration cap of each deformation run (default: %d)\n", d.dynamics.iterations);
+  print_info("    -alpha A             : internal-force gain in (0,1] (default: %g)\n", d.dynamics.alpha);
+  print_info("    -beta B              : external-force gain in [0,1] (default: %g)\n", d.dynamics.beta);
+  print_info("    -damping G           : damping in [0.1,1] (default: %g)\n", d.dynamics.damping);
+  print_info("    -rigidity R          : rigidity (rings) of the first stage (default: %d)\n", d.approach.rigidity);
+  print_info("    -min_rigidity R      : rigidity of the last level (default: %d)\n", d.levels.min_rigidity);
   print_info("    -distance D          : final attraction distance, fraction of the bbox diagonal (default: %g)\n",
-             d.distance);
+             d.levels.distance);
   print_info("    -initial_distance D  : first-stage attraction distance, fraction of the diagonal (default: %g)\n",
-             d.initial_distance);
+             d.approach.distance);
   print_info("    -convergence C       : stop a level when mean displacement < C x edge length (default: %g)\n",
-             d.convergence);
+             d.dynamics.convergence);
   print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
-             d.data_attraction);
+             d.dynamics.data_attraction);
   print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point,\n"
              "                           0 = from the data's noise ratio: 4 on clean scans, up to 32 (default: %d)\n",
              pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors());
   print_info("    -attraction_max_edge E : the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
              "                           median point spacing, 0 = every level (default: %g)\n",
-             d.attraction_max_edge);
-  print_info("    -refine_passes N     : largest number of refinement passes (default: %d)\n", d.refine_passes);
+             d.dynamics.attraction_max_edge);
+  print_info("    -refine_passes N     : largest number of refinement passes (default: %d)\n", d.refinement.passes);
   print_info("    -coarsen F           : at the vertex budget, merge faces whose criteria sum below F x the refinement\n"
-             "                           threshold, then refine on, 0 = off (default: %g)\n", d.coarsen);
-  print_info("    -coarsen_cycles N    : coarsening cycles at the budget (default: %d)\n", d.coarsen_cycles);
+             "                           threshold, then refine on, 0 = off (default: %g)\n", d.coarsening.threshold);
+  print_info("    -coarsen_cycles N    : coarsening cycles at the budget (default: %d)\n", d.coarsening.cycles);
   print_info("    -untangle N          : passes of self-intersection removal after the fit, 0 = off (default: %d)\n",
-             d.untangle_passes);
-  print_info("    -gamma G             : metric-parameter adaptation gain, 0 = off (default: %g)\n", d.gamma);
-  print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adapt_every);
+             d.cleanup.untangle_passes);
+  print_info("    -gamma G             : metric-parameter adaptation gain, 0 = off (default: %g)\n", d.adaptation.gamma);
+  print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adaptation.every);
   print_info("    -refine T            : refinement threshold, fraction of the initial mean face area, 0 = off (default: %g)\n",
-             d.refine);
+             d.refinement.threshold);
   print_info("    -open_missing K      : leave out faces with no data point within K x the median point spacing\n"
              "                           (opens the surface where the data is missing), 0 = closed (default: %g)\n",
-             d.open_missing);
+             d.cleanup.open_missing);
   print_info("    -outliers F          : ignore points whose 8th nearest neighbour is farther than F x the median\n"
              "                           8th-neighbour distance, 0 = keep all (default: %g)\n",
              pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor());
@@ -142,25 +142,25 @@ main(int argc, char** argv)
   }
 
   pcl_simplex::ReconstructionParams p;
-  if (!parseChecked(argc, argv, "-vertices", p.initial_vertices) ||
+  if (!parseChecked(argc, argv, "-vertices", p.approach.initial_vertices) ||
       !parseChecked(argc, argv, "-max_vertices", p.max_vertices) ||
-      !parseChecked(argc, argv, "-iterations", p.iterations) || !parseChecked(argc, argv, "-alpha", p.alpha) ||
-      !parseChecked(argc, argv, "-beta", p.beta) || !parseChecked(argc, argv, "-damping", p.damping) ||
-      !parseChecked(argc, argv, "-rigidity", p.rigidity) ||
-      !parseChecked(argc, argv, "-min_rigidity", p.min_rigidity) ||
-      !parseChecked(argc, argv, "-distance", p.distance) ||
-      !parseChecked(argc, argv, "-initial_distance", p.initial_distance) ||
-      !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
-      !parseChecked(argc, argv, "-attraction", p.data_attraction) || !parseChecked(argc, argv, "-gamma", p.gamma) ||
-      !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine) ||
-      !parseChecked(argc, argv, "-open_missing", p.open_missing) ||
-      !parseChecked(argc, argv, "-untangle", p.untangle_passes) ||
-      !parseChecked(argc, argv, "-attraction_max_edge", p.attraction_max_edge) ||
-      !parseChecked(argc, argv, "-refine_passes", p.refine_passes) || !parseChecked(argc, argv, "-coarsen", p.coarsen) ||
-      !parseChecked(argc, argv, "-coarsen_cycles", p.coarsen_cycles))
+      !parseChecked(argc, argv, "-iterations", p.dynamics.iterations) || !parseChecked(argc, argv, "-alpha", p.dynamics.alpha) ||
+      !parseChecked(argc, argv, "-beta", p.dynamics.beta) || !parseChecked(argc, argv, "-damping", p.dynamics.damping) ||
+      !parseChecked(argc, argv, "-rigidity", p.approach.rigidity) ||
+      !parseChecked(argc, argv, "-min_rigidity", p.levels.min_rigidity) ||
+      !parseChecked(argc, argv, "-distance", p.levels.distance) ||
+      !parseChecked(argc, argv, "-initial_distance", p.approach.distance) ||
+      !parseChecked(argc, argv, "-convergence", p.dynamics.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
+      !parseChecked(argc, argv, "-attraction", p.dynamics.data_attraction) || !parseChecked(argc, argv, "-gamma", p.adaptation.gamma) ||
+      !parseChecked(argc, argv, "-adapt_every", p.adaptation.every) || !parseChecked(argc, argv, "-refine", p.refinement.threshold) ||
+      !parseChecked(argc, argv, "-open_missing", p.cleanup.open_missing) ||
+      !parseChecked(argc, argv, "-untangle", p.cleanup.untangle_passes) ||
+      !parseChecked(argc, argv, "-attraction_max_edge", p.dynamics.attraction_max_edge) ||
+      !parseChecked(argc, argv, "-refine_passes", p.refinement.passes) || !parseChecked(argc, argv, "-coarsen", p.coarsening.threshold) ||
+      !parseChecked(argc, argv, "-coarsen_cycles", p.coarsening.cycles))
     return 1;
-  if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
-    p.min_rigidity = p.rigidity;
+  if (p.levels.min_rigidity > p.approach.rigidity && !find_switch(argc, argv, "-min_rigidity"))
+    p.levels.min_rigidity = p.approach.rigidity;
   try {
     p.validate();
   } catch (const std::exception& e) {
@@ -178,8 +178,7 @@ main(int argc, char** argv)
   }
   try {
     if (outliers != 0.0)
-      pcl_simplex::checkIsolatedPointParameters(pcl::SimplexMeshReconstruction<pcl::PointXYZ>::kOutlierNeighbors,
-                                                outliers);
+      pcl_simplex::checkIsolatedPointParameters(8, outliers);
   } catch (const std::exception& e) {
     print_error("Invalid parameter: -outliers: %s (0 = off)\n", e.what());
     return 1;
@@ -302,7 +301,7 @@ main(int argc, char** argv)
     print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), outliers);
   if (r.num_omitted_faces > 0)
     print_info("  %zu faces left out: no data within %g x the point spacing %g (-open_missing 0 keeps it closed)\n",
-               r.num_omitted_faces, p.open_missing, r.point_spacing);
+               r.num_omitted_faces, p.cleanup.open_missing, r.point_spacing);
   print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
   return 0;
 }

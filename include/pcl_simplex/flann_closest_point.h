@@ -17,28 +17,29 @@
 
 namespace pcl_simplex {
 
-/** \brief FLANN KDTreeSingleIndex over a fixed point set (float precision, like PCL's). */
+/** \brief FLANN KDTreeSingleIndex over a fixed point set (float precision, like PCL's); any k up to 64.
+  *  Safe to call from several threads (each batch uses its own buffers). */
 class FlannClosestPoint : public ClosestPointQuery
 {
 public:
   /** \throw InvalidInputError when points is empty or has non-finite coordinates. */
   explicit FlannClosestPoint(const std::vector<Vec3>& points);
-  /** \brief Answer batch queries with the mean of the k nearest points (within the distance bound)
-    *  instead of the single nearest one, which averages out scanner noise and registration offsets
-    *  between overlapping scans (default 1). */
-  void setNeighbors(int k);
   ~FlannClosestPoint() override;
   bool closest(const Vec3& query, double max_distance, Vec3& point) const override;
-  /** \brief Not reentrant (reuses internal buffers); call from one thread at a time. */
-  void closestBatch(const Vec3* queries, std::size_t n, double max_distance, Vec3* points,
-                    std::uint8_t* found) const override;
+  std::size_t nearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points) const override;
+  /** \brief One knnSearch for all queries, on `threads` cores (0 = OpenMP's default). */
+  void nearestBatch(const Vec3* queries, std::size_t n, std::size_t k, double max_distance, Vec3* points,
+                    std::uint32_t* counts, int threads = 0) const override;
+  std::size_t maxNeighbors() const override { return 64; }
   std::size_t size() const override { return points_.size() / 3; }
 
 private:
   struct Impl;
   std::vector<float> points_;
-  int k_ = 1;
   std::unique_ptr<Impl> impl_;
 };
+
+/** \brief The fit's index factory for FLANN (ReconstructionInputs::make_query). */
+std::unique_ptr<ClosestPointQuery> makeFlannClosestPoint(const std::vector<Vec3>& points);
 
 } // namespace pcl_simplex

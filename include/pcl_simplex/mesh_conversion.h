@@ -16,10 +16,10 @@ namespace pcl_simplex {
   * \param[in] polygons true: the simplex faces as polygons over the mesh's own vertices;
   *            false: triangles (each face a fan around a point on the surface, TriangulationMode::FaceFan)
   * \param[out] output the polygon mesh (its header is kept)
-  * \param[in] omit_faces optional per-face flags of faces to leave out (ReconstructionResult::omitted_faces);
+  * \param[in] omit_faces optional per-face flags of faces to leave out (ReconstructionResult::omittedFaces());
   *            vertices used by omitted faces only are dropped */
 void toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
-                   const std::vector<std::uint8_t>* omit_faces = nullptr);
+                   FaceProperty<std::uint8_t> omit_faces = {});
 
 /** \brief Triangle mesh of a PolygonMesh (polygons fanned into triangles, NaN vertices rejected).
   * \throw InvalidInputError when the cloud has no x/y/z fields, a polygon index is out of range, or a

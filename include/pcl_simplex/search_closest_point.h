@@ -11,7 +11,8 @@
 
 namespace pcl_simplex {
 
-/** \brief Nearest data point through a PCL search object whose input cloud is already set. */
+/** \brief Nearest data points through a PCL search object whose input cloud is already set
+  *  (queried point by point: PCL's interface has no batch). */
 template <typename PointT>
 class SearchClosestPoint : public ClosestPointQuery
 {
@@ -27,20 +28,36 @@ public:
   bool
   closest(const Vec3& query, double max_distance, Vec3& point) const override
   {
+    return nearest(query, 1, max_distance, &point) == 1;
+  }
+
+  std::size_t
+  nearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points) const override
+  {
+    if (k == 0 || !isFinite(query))
+      return 0;
     PointT q;
     q.x = static_cast<float>(query.x);
     q.y = static_cast<float>(query.y);
     q.z = static_cast<float>(query.z);
-    pcl::Indices k_indices(1);
-    std::vector<float> k_sqr(1);
-    // k = 1 nearest search is cheaper than a radius search followed by a scan; D is applied after.
-    if (search_->nearestKSearch(q, 1, k_indices, k_sqr) < 1)
-      return false;
-    if (static_cast<double>(k_sqr[0]) > max_distance * max_distance)
-      return false;
-    const PointT& p = (*cloud_)[k_indices[0]];
-    point = {p.x, p.y, p.z};
-    return true;
+    pcl::Indices k_indices(k);
+    std::vector<float> k_sqr(k);
+    // A k nearest search is cheaper than a radius search followed by a scan; D is applied after.
+    const int found = search_->nearestKSearch(q, static_cast<int>(k), k_indices, k_sqr);
+    std::size_t count = 0;
+    for (int j = 0; j < found; ++j) {
+      if (static_cast<double>(k_sqr[j]) > max_distance * max_distance)
+        continue;
+      const PointT& p = (*cloud_)[k_indices[j]];
+      points[count++] = {p.x, p.y, p.z};
+    }
+    return count;
+  }
+
+  std::size_t
+  maxNeighbors() const override
+  {
+    return 64;
   }
 
   std::size_t

@@ -7,9 +7,12 @@ add_library(pcl_simplex_core
   geometry.cpp
   closest_point.cpp
   neighborhoods.cpp
+  solver_state.cpp
   deformation.cpp
   subdivision.cpp
   reconstruction.cpp
+  fit_stages.cpp
+  rtree_closest_point.cpp
   missing_data.cpp
   outliers.cpp
   noise.cpp

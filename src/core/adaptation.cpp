@@ -1,5 +1,6 @@
 #include <pcl_simplex/core/adaptation.h>
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/solver_state.h>
 #include <pcl_simplex/core/topology_operators.h>
 
 #include <algorithm>
@@ -236,21 +237,17 @@ projectReferenceMetrics(const std::array<double, 3>& eps)
 }
 
 void
-adaptReferenceMetrics(const SimplexMesh& mesh, const SimplexGeometry& geometry,
-                      std::vector<std::array<double, 3>>& reference_eps, double gamma)
+adaptReferenceMetrics(SimplexMesh& mesh, const SimplexGeometry& geometry, double gamma)
 {
   if (!std::isfinite(gamma) || gamma < 0.0 || gamma > 1.0)
     throw InvalidInputError("adaptReferenceMetrics: gamma = " + std::to_string(gamma) + ", expected a value in [0, 1]");
   const std::size_t n = mesh.vertexCapacity();
-  if (reference_eps.size() < n)
-    throw InvalidInputError("adaptReferenceMetrics: reference_eps has " + std::to_string(reference_eps.size()) +
-                            " entries, expected at least the vertex capacity " + std::to_string(n) +
-                            " (reset the DeformationState after topology changes)");
   if (geometry.mean_curvature.size() < n || geometry.flags.size() < n)
     throw InvalidInputError("adaptReferenceMetrics: geometry has " + std::to_string(geometry.mean_curvature.size()) +
                             " slots, expected at least " + std::to_string(n) + " (call computeGeometry first)");
   if (gamma == 0.0)
     return;
+  const VertexProperty<std::array<double, 3>> reference_eps = SolverState::of(mesh).reference_eps;
   const double edge = meanEdgeLength(mesh);
   const double floor_h = (edge > 0.0 && std::isfinite(edge)) ? kCurvatureFloorOverEdge / edge
                                                              : std::numeric_limits<double>::min();
@@ -264,9 +261,9 @@ adaptReferenceMetrics(const SimplexMesh& mesh, const SimplexGeometry& geometry,
       hk[k] = std::abs(finiteOr(H[mesh.neighbor(v, k).idx()], 0.0));
     const double hi = std::abs(finiteOr(H[i], 0.0));
     const double hbar = (hk[0] + hk[1] + hk[2]) / 3.0;
-    const double denom = std::max({hi, hbar, floor_h});
+    const double denom = std::max(hi, floor_h);
     std::array<double, 3> next;
-    auto& ref = reference_eps[i];
+    auto& ref = reference_eps[v];
     for (int k = 0; k < 3; ++k) {
       const double delta = (hk[k] - hbar) / denom;
       const double target = 1.0 / 3.0 + gamma * delta;
@@ -354,7 +351,7 @@ refinementCriterion(const SimplexMesh& mesh, const SimplexGeometry& geometry, co
 bool
 RefinementRegion::contains(const SimplexMesh& mesh, FaceId f) const
 {
-  if (!face_mask.empty() && (f.idx() >= face_mask.size() || face_mask[f.idx()] == 0))
+  if (face_mask && face_mask[f] == 0)
     return false;
   if (use_box) {
     const Vec3 c = faceCentroid(mesh, f);

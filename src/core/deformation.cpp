@@ -1,11 +1,13 @@
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/errors.h>
 
+#include "parallel.h"
 #include "point_rtree.h"
 
 #include <algorithm>
-#include <iterator>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <string>
 
 namespace pcl_simplex {
@@ -15,10 +17,11 @@ namespace {
 using detail::requireInRange;
 
 constexpr std::uint8_t kNoContour = 255;
-constexpr double kMaxFootRatio = 0.95; // d / r used in the reference height
+/** A step never moves a vertex farther than this many reference edge lengths times max_step: edges
+  * that grow during a step cannot feed an exponential blow-up. */
 constexpr double kMaxStepOverReferenceEdge = 2.0;
-/** A vertex's closest data point is looked up again once it moved by this fraction of the mean
-  * edge length since its last lookup. */
+/** A vertex's target is looked up again once it moved by this fraction of the mean edge length
+  * since its last lookup. */
 constexpr double kRequeryFraction = 0.05;
 
 } // namespace
@@ -36,12 +39,16 @@ DeformationParams::validate() const
   requireInRange(max_step, 0.0, 1.0, true, "max_step");
   requireInRange(data_attraction, 0.0, 10.0, false, "data attraction");
   requireInRange(attraction_tangential, 0.0, 1.0, false, "attraction tangential fraction");
+  if (neighbors < 1 || neighbors > 64)
+    throw InvalidInputError("neighbours = " + std::to_string(neighbors) + ", expected 1 to 64");
   if (attraction_smoothing < 0 || attraction_smoothing > 16)
     throw InvalidInputError("attraction smoothing = " + std::to_string(attraction_smoothing) + ", expected 0 to 16");
   if (reassign_every < 1)
     throw InvalidInputError("reassign every = " + std::to_string(reassign_every) + ", expected >= 1");
   if (rigidity < 1 || rigidity > 64)
     throw InvalidInputError("rigidity = " + std::to_string(rigidity) + ", expected an integer in [1, 64]");
+  if (threads < 0 || threads > 1024)
+    throw InvalidInputError("threads = " + std::to_string(threads) + ", expected 0 (default) to 1024");
 }
 
 double
@@ -53,124 +60,48 @@ stiffness(double x)
   return std::exp(-8.0 * t * t);
 }
 
-namespace {
-
-/** Default reference metrics of v: 1/3 each; a contour vertex (two neighbours on the contour, one
-  * inside) spaces along the contour only, so the contour does not shrink toward the interior
-  * (1-simplex normal continuity). */
-std::array<double, 3>
-defaultReferenceEps(const SimplexMesh& mesh, VertexId v)
-{
-  for (int i = 0; i < 3; ++i)
-    if (mesh.isBoundary(mesh.vertexFace(v, i))) {
-      std::array<double, 3> e{};
-      e[i] = 0.5;
-      e[(i + 1) % 3] = 0.5;
-      return e;
-    }
-  return {{1.0 / 3, 1.0 / 3, 1.0 / 3}};
-}
-
-} // namespace
-
-void
-DeformationState::reset(const SimplexMesh& mesh)
-{
-  const std::size_t n = mesh.vertexCapacity();
-  previous = mesh.positions();
-  alpha_weight.assign(n, 1.0);
-  beta_weight.assign(n, 1.0);
-  reference_eps.assign(n, {{1.0 / 3, 1.0 / 3, 1.0 / 3}});
-  reference_phi.assign(n, 0.0);
-  for (VertexId v : mesh.vertices())
-    reference_eps[v.idx()] = defaultReferenceEps(mesh, v);
-}
-
-void
-DeformationState::refresh(const SimplexMesh& mesh, const std::vector<VertexId>& changed)
-{
-  const std::size_t n = mesh.vertexCapacity();
-  const std::size_t old = previous.size();
-  alpha_weight.resize(n, 1.0);
-  beta_weight.resize(n, 1.0);
-  reference_eps.resize(n, {{1.0 / 3, 1.0 / 3, 1.0 / 3}});
-  reference_phi.resize(n, 0.0);
-  auto defaults = [&](VertexId v) {
-    alpha_weight[v.idx()] = 1.0;
-    beta_weight[v.idx()] = 1.0;
-    reference_phi[v.idx()] = 0.0;
-    reference_eps[v.idx()] = defaultReferenceEps(mesh, v);
-  };
-  for (std::size_t v = old; v < n; ++v)
-    if (mesh.isAlive(VertexId(static_cast<std::uint32_t>(v))))
-      defaults(VertexId(static_cast<std::uint32_t>(v)));
-  for (VertexId v : changed)
-    if (mesh.isAlive(v))
-      defaults(v);
-  previous = mesh.positions();
-}
-
-void
-DeformationState::captureReferenceShape(const SimplexMesh& mesh)
-{
-  SimplexGeometry g;
-  computeGeometry(mesh, g);
-  reference_phi = g.phi;
-}
-
-Deformer::Deformer(SimplexMesh& mesh, DeformationState& state) : mesh_(mesh), state_(state)
-{
-  meshChanged();
-}
+Deformer::Deformer(SimplexMesh& mesh) : mesh_(mesh), state_(SolverState::of(mesh)) {}
 
 void
 Deformer::setParams(const DeformationParams& params)
 {
   params.validate();
-  const bool rings_changed = params.rigidity != params_.rigidity || neighborhoods_.offsets.empty();
   params_ = params;
-  if (rings_changed && params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
-    neighborhoods_ = computeNeighborhoods(mesh_, params_.rigidity);
+  threads_ = detail::threadCount(params_.threads);
 }
 
 void
-Deformer::meshChanged()
+Deformer::refreshTopologyCaches()
 {
-  const std::size_t n = mesh_.vertexCapacity();
-  if (state_.previous.size() != n)
-    state_.reset(mesh_);
-  geometry_.resize(n);
-  target_h_.assign(n, 0.0);
-  internal_.assign(n, Vec3{0, 0, 0});
-  external_.assign(n, Vec3{0, 0, 0});
-  next_.assign(n, Vec3{0, 0, 0});
-  data_distance_.assign(n, -1.0);
-  reverse_.assign(n, Vec3{0, 0, 0});
-  reverse_tmp_.assign(n, Vec3{0, 0, 0});
-  reverse_count_.assign(n, 0);
-  target_.assign(n, Vec3{0, 0, 0});
-  found_.assign(n, 0);
-  closest_valid_ = false;
-  assigned_step_ = -1;
-  contour_slot_.assign(n, kNoContour);
+  const bool topology_changed = topology_revision_ != mesh_.revision();
+  const int rings = params_.constraint == ShapeConstraint::MeanCurvatureContinuity ? params_.rigidity : 0;
+  if (topology_changed || rings != neighborhood_rings_) {
+    neighborhoods_ = rings > 0 ? computeNeighborhoods(mesh_, rings) : Neighborhoods{};
+    neighborhood_rings_ = rings;
+  }
+  if (!topology_changed)
+    return;
+  topology_revision_ = mesh_.revision();
+  contour_slot_.assign(mesh_.vertexCapacity(), kNoContour);
   for (VertexId v : mesh_.vertices())
     for (int i = 0; i < 3; ++i)
       if (mesh_.isBoundary(mesh_.vertexFace(v, i)))
         contour_slot_[v.idx()] = static_cast<std::uint8_t>(i);
   reference_edge_ = meanEdgeLength(mesh_);
-  neighborhoods_ = {};
-  if (params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
-    neighborhoods_ = computeNeighborhoods(mesh_, params_.rigidity);
+  // State from the old connectivity: targets and data-point assignment are recomputed.
+  targets_revision_ = 0;
+  assignment_revision_ = 0;
 }
 
 void
 Deformer::computeTargetCurvature()
 {
   const long n = static_cast<long>(mesh_.vertexCapacity());
+  target_h_.resize(static_cast<std::size_t>(n));
   const auto& H = geometry_.mean_curvature;
   const auto& off = neighborhoods_.offsets;
   const auto& idx = neighborhoods_.indices;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads_)
   for (long i = 0; i < n; ++i) {
     const std::uint32_t b = off[i], e = off[i + 1];
     double sum = 0.0;
@@ -187,9 +118,11 @@ Deformer::computeReverseAttraction()
   const auto& pos = mesh_.positions();
   const auto& pts = *data_points_;
   const double radius = params_.cutoff * params_.distance;
-  const auto& twin = mesh_.rawTwin();
   const long m = static_cast<long>(pts.size());
-  if (assigned_step_ < 0 || steps_ - assigned_step_ >= params_.reassign_every || assignment_.size() != pts.size()) {
+  reverse_.assign(n, Vec3{0, 0, 0});
+  reverse_count_.assign(n, 0u);
+  if (assignment_revision_ != mesh_.revision() || steps_ - assigned_step_ >= params_.reassign_every ||
+      assignment_.size() != pts.size()) {
     // Exact assignment through an R-tree over the live vertices (Boost.Geometry, bulk-loaded);
     // its nearest query costs O(log V) however far the data point is.
     namespace bgi = boost::geometry::index;
@@ -199,7 +132,7 @@ Deformer::computeReverseAttraction()
     const detail::PointRTree tree = detail::buildPointRTree(pos, &live_);
     assignment_.resize(pts.size());
     const double r2 = radius * radius;
-#pragma omp parallel
+#pragma omp parallel num_threads(threads_)
     {
       std::vector<detail::RTreeEntry> hit;
 #pragma omp for schedule(dynamic, 512)
@@ -210,11 +143,12 @@ Deformer::computeReverseAttraction()
       }
     }
     assigned_step_ = steps_;
+    assignment_revision_ = mesh_.revision();
   }
   else {
     // Between full assignments: greedy descent on the mesh graph from the last nearest vertex
     // (the vertices move little per step, so this is O(1) per point).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads_)
     for (long i = 0; i < m; ++i) {
       std::uint32_t v = assignment_[i];
       if (v == kInvalidIndex)
@@ -223,7 +157,7 @@ Deformer::computeReverseAttraction()
       for (int guard = 0; guard < 64; ++guard) {
         std::uint32_t next = v;
         for (int k = 0; k < 3; ++k) {
-          const std::uint32_t w = twin[3 * v + k] / 3;
+          const std::uint32_t w = mesh_.neighbor(VertexId(v), k).idx();
           const double d2 = squaredNorm(pos[w] - pts[i]);
           if (d2 < best) {
             best = d2;
@@ -237,8 +171,6 @@ Deformer::computeReverseAttraction()
       assignment_[i] = best <= radius * radius ? v : kInvalidIndex;
     }
   }
-  std::fill(reverse_.begin(), reverse_.end(), Vec3{0, 0, 0});
-  std::fill(reverse_count_.begin(), reverse_count_.end(), 0u);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const std::uint32_t v = assignment_[i];
     if (v == kInvalidIndex)
@@ -252,108 +184,130 @@ Deformer::computeReverseAttraction()
   // Spread each pull over the 1-ring: a single vertex dragged alone toward far data folds the mesh.
   for (int pass = 0; pass < params_.attraction_smoothing; ++pass) {
     reverse_tmp_ = reverse_;
-    for (std::size_t v = 0; v < n; ++v) {
-      if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))))
-        continue;
-      Vec3 sum = reverse_tmp_[v];
+    for (VertexId v : mesh_.vertices()) {
+      Vec3 sum = reverse_tmp_[v.idx()];
       for (int i = 0; i < 3; ++i)
-        sum += reverse_tmp_[twin[3 * v + i] / 3];
-      reverse_[v] = sum / 4.0;
-      if (reverse_count_[v] == 0 && squaredNorm(reverse_[v]) > 0)
-        reverse_count_[v] = 1;
+        sum += reverse_tmp_[mesh_.neighbor(v, i).idx()];
+      reverse_[v.idx()] = sum / 4.0;
+      if (reverse_count_[v.idx()] == 0 && squaredNorm(reverse_[v.idx()]) > 0)
+        reverse_count_[v.idx()] = 1;
     }
   }
 }
 
 void
-Deformer::updateClosestPoints(double radius)
+Deformer::updateTargets(double radius)
 {
   const auto& pos = mesh_.positions();
   const std::size_t n = mesh_.vertexCapacity();
-  if (!closest_valid_ || queried_at_.size() != n || radius != closest_radius_) {
-    data_->closestBatch(pos.data(), n, radius, target_.data(), found_.data());
-    queried_at_ = pos;
-    closest_valid_ = true;
-    closest_radius_ = radius;
-    return;
-  }
-  const double tol = kRequeryFraction * reference_edge_;
+  const std::size_t k = static_cast<std::size_t>(params_.neighbors);
+  const bool fresh = targets_revision_ != mesh_.revision() || queried_at_.size() != n || radius != targets_radius_ ||
+                     params_.neighbors != targets_k_;
   requery_.clear();
-  for (std::size_t v = 0; v < n; ++v)
-    if (mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))) && squaredNorm(pos[v] - queried_at_[v]) > tol * tol)
-      requery_.push_back(static_cast<std::uint32_t>(v));
+  if (fresh) {
+    target_.assign(n, Vec3{0, 0, 0});
+    found_.assign(n, 0);
+    for (VertexId v : mesh_.vertices())
+      requery_.push_back(v.idx());
+  }
+  else {
+    const double tol = kRequeryFraction * reference_edge_;
+    for (VertexId v : mesh_.vertices())
+      if (squaredNorm(pos[v.idx()] - queried_at_[v.idx()]) > tol * tol)
+        requery_.push_back(v.idx());
+  }
+  queried_at_.resize(n);
+  targets_revision_ = mesh_.revision();
+  targets_radius_ = radius;
+  targets_k_ = params_.neighbors;
   if (requery_.empty())
     return;
   const std::size_t m = requery_.size();
-  requery_pos_.resize(m);
-  requery_target_.resize(m);
-  requery_found_.resize(m);
-  for (std::size_t k = 0; k < m; ++k)
-    requery_pos_[k] = pos[requery_[k]];
-  data_->closestBatch(requery_pos_.data(), m, radius, requery_target_.data(), requery_found_.data());
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::uint32_t v = requery_[k];
-    target_[v] = requery_target_[k];
-    found_[v] = requery_found_[k];
-    queried_at_[v] = requery_pos_[k];
+  if (requery_pos_.size() < m) { // grow only (the count changes every step)
+    requery_pos_.resize(m);
+    requery_target_.resize(m);
+    requery_found_.resize(m);
+  }
+  for (std::size_t j = 0; j < m; ++j)
+    requery_pos_[j] = pos[requery_[j]];
+  nearestMeanBatch(*data_, requery_pos_.data(), m, k, radius, requery_target_.data(), requery_found_.data(), threads_,
+                   &scratch_);
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::uint32_t v = requery_[j];
+    found_[v] = requery_found_[j];
+    if (requery_found_[j])
+      target_[v] = requery_target_[j];
+    queried_at_[v] = requery_pos_[j];
   }
 }
 
 StepReport
 Deformer::step()
 {
+  refreshTopologyCaches();
   const long n = static_cast<long>(mesh_.vertexCapacity());
-  computeGeometry(mesh_, geometry_);
+  const std::size_t un = static_cast<std::size_t>(n);
+  computeGeometry(mesh_, geometry_, threads_);
   if (params_.constraint == ShapeConstraint::MeanCurvatureContinuity)
     computeTargetCurvature();
   const auto& pos = mesh_.positions();
-  const auto& twin = mesh_.rawTwin();
   const double keep = 1.0 - params_.damping;
   const bool use_data = data_ != nullptr && params_.beta > 0.0 && params_.distance > 0.0;
   const double D = params_.distance;
   const double search_radius = params_.cutoff * D;
   if (use_data)
-    updateClosestPoints(search_radius);
+    updateTargets(search_radius);
   const bool use_reverse = use_data && data_points_ != nullptr && params_.data_attraction > 0.0;
   if (use_reverse)
     computeReverseAttraction();
   ++steps_;
+  internal_.resize(un);
+  external_.resize(un);
+  next_.resize(un);
+  data_distance_.assign(un, -1.0);
+  Vec3* velocity = state_.velocity.data();
+  const double* alpha_weight = state_.alpha_weight.data();
+  const double* beta_weight = state_.beta_weight.data();
+  const std::array<double, 3>* reference_eps = state_.reference_eps.data();
+  const double* reference_phi = state_.reference_phi.data();
+  const bool memory = params_.constraint == ShapeConstraint::ShapeMemory;
   double sum_disp = 0, max_disp = 0, sum_edge = 0, sum_dist = 0, max_dist = 0;
   long found = 0, clamped = 0, live = 0, non_finite = 0;
 
-#pragma omp parallel for schedule(static) reduction(+ : sum_disp, sum_edge, sum_dist, found, clamped, live, non_finite) \
-    reduction(max : max_disp, max_dist)
+#pragma omp parallel for schedule(static) num_threads(threads_) \
+    reduction(+ : sum_disp, sum_edge, sum_dist, found, clamped, live, non_finite) reduction(max : max_disp, max_dist)
   for (long i = 0; i < n; ++i) {
     const std::size_t v = static_cast<std::size_t>(i);
-    if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+    const VertexId vid(static_cast<std::uint32_t>(v));
+    if (!mesh_.isAlive(vid))
       continue;
     ++live;
     const Vec3& p = pos[v];
-    const Vec3& p1 = pos[twin[3 * v] / 3];
-    const Vec3& p2 = pos[twin[3 * v + 1] / 3];
-    const Vec3& p3 = pos[twin[3 * v + 2] / 3];
+    const Vec3& p1 = pos[mesh_.neighbor(vid, 0).idx()];
+    const Vec3& p2 = pos[mesh_.neighbor(vid, 1).idx()];
+    const Vec3& p3 = pos[mesh_.neighbor(vid, 2).idx()];
     const double edge = (norm(p1 - p) + norm(p2 - p) + norm(p3 - p)) / 3.0;
     sum_edge += edge;
     const Vec3& nrm = geometry_.normal[v];
     const bool degenerate = (geometry_.flags[v] & kDegenerateNeighbors) != 0;
+    const std::uint8_t contour = contour_slot_[v];
 
     // Internal force: tangential (reference metrics) + normal (reference simplex angle).
     Vec3 f_int{0, 0, 0};
     if (!degenerate) {
       const auto& eps = geometry_.eps[v];
-      const auto& ref = state_.reference_eps[v];
+      std::array<double, 3> ref = reference_eps[v];
+      if (contour != kNoContour && !memory) {
+        // Along the contour only: its two contour neighbours are slots `contour` and `contour + 1`.
+        ref = {{0.0, 0.0, 0.0}};
+        ref[contour] = 0.5;
+        ref[(contour + 1) % 3] = 0.5;
+      }
       f_int = (ref[0] - eps[0]) * p1 + (ref[1] - eps[1]) * p2 + (ref[2] - eps[2]) * p3;
       const double r = geometry_.circle_radius[v];
       const double d = geometry_.foot_distance[v];
       const double phi = geometry_.phi[v];
       const double h = geometry_.height[v];
-      // A vertex is on the big cap of its circumsphere only when |phi| > pi/2 with the foot inside
-      // the circumcircle; with d >= r, phi passes pi/2 for tiny heights, and the reference angle
-      // must then stay on the small-cap branch (else L jumps to its far root).
-      // Also, a vertex higher than r above its neighbours is a spike, not a protrusion grown past
-      // a hemisphere (that has h <= 2R with R ~ r): its circumsphere curvature (~2/h) would let the
-      // big-cap branch keep it; the small-cap branch pulls it back onto the surface.
-      const bool big_cap = std::abs(phi) > kPi / 2 && d < r && std::abs(h) < r;
       double phi_star = phi;
       bool constrained = true;
       switch (params_.constraint) {
@@ -364,27 +318,34 @@ Deformer::step()
         phi_star = 0.0;
         break;
       case ShapeConstraint::ShapeMemory:
-        phi_star = state_.reference_phi[v];
+        phi_star = reference_phi[v];
         break;
       case ShapeConstraint::MeanCurvatureContinuity: {
+        // sin phi* = r H*, on the cap branch of phi (paper §3.2; |phi| > pi/2 on the big cap).
+        // One guard: a foot outside the circumcircle (d > r) makes |phi| > pi/2 at any height, and
+        // a vertex on the far root there is a folded configuration, not a protrusion; on the big
+        // cap, a target curvature below its own sends it away without bound (a sphere shrinking
+        // onto an ellipsoid ended 18x farther from the data). Its reference angle is taken on the
+        // small-cap branch instead, which pulls it back toward its neighbours' plane.
         const double s = std::clamp(r * target_h_[v], -1.0, 1.0);
         phi_star = std::asin(s);
-        if (big_cap)
-          phi_star = (phi > 0 ? kPi : -kPi) - phi_star; // keep the big-cap branch of phi
+        const bool folded = d > r && !isNearRoot(r, d, h);
+        if (std::abs(phi) > kPi / 2 && !folded)
+          phi_star = (phi > 0 ? kPi : -kPi) - phi_star;
         break;
       }
       }
-      if (contour_slot_[v] != kNoContour && params_.constraint != ShapeConstraint::ShapeMemory)
+      if (contour != kNoContour && !memory)
         constrained = false; // contour vertices: no surface-normal constraint across the hole
       if (constrained) {
-        // Normal force (L(r, d, phi*) - h) n; h = L(r, d, phi) whenever d < r. d is kept inside
-        // the circumcircle so that L stays on its near root.
-        const double target = lFunction(r, std::min(d, kMaxFootRatio * r), phi_star);
+        // Normal force (L(r, d, phi*) - L(r, d, phi)) n, with L(r, d, phi) = h: evaluated on the
+        // root the vertex is on, so phi* = phi gives exactly zero.
+        const double target = lFunction(r, d, phi_star, isNearRoot(r, d, h));
         f_int += (target - h) * nrm;
       }
     }
 
-    // External force: closest data point, projected on the normal (eq. 7).
+    // External force: toward the target, projected on the normal (eq. 7).
     Vec3 f_ext{0, 0, 0};
     double dist = -1.0;
     if (use_data && !degenerate && found_[v]) {
@@ -404,18 +365,15 @@ Deformer::step()
     internal_[v] = f_int;
     external_[v] = f_ext;
 
-    Vec3 disp = keep * (p - state_.previous[v]) + (params_.alpha * state_.alpha_weight[v]) * f_int +
-                (params_.beta * state_.beta_weight[v]) * f_ext;
+    Vec3 disp = keep * velocity[v] + (params_.alpha * alpha_weight[v]) * f_int + (params_.beta * beta_weight[v]) * f_ext;
     const double len = norm(disp);
-    // Bounded by the local edge length, and by the mesh's reference edge length so that growing
-    // edges cannot feed an exponential blow-up.
     const double bound = params_.max_step * std::min(edge, kMaxStepOverReferenceEdge * reference_edge_);
     if (len > bound) {
       disp = disp * (bound / len);
       ++clamped;
     }
-    next_[v] = p + disp;
-    if (!isFinite(next_[v]))
+    next_[v] = disp;
+    if (!isFinite(p + disp))
       ++non_finite;
     const double moved = std::min(len, bound);
     sum_disp += moved;
@@ -425,11 +383,9 @@ Deformer::step()
     throw NumericalError("deformation step produced " + std::to_string(non_finite) +
                          " non-finite vertex positions (check the input data and parameters)");
   auto& positions = mesh_.positions();
-  for (long i = 0; i < n; ++i) {
-    if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(i))))
-      continue;
-    state_.previous[i] = positions[i];
-    positions[i] = next_[i];
+  for (VertexId v : mesh_.vertices()) {
+    positions[v.idx()] += next_[v.idx()];
+    velocity[v.idx()] = next_[v.idx()];
   }
   StepReport r;
   const double count = live > 0 ? static_cast<double>(live) : 1.0;

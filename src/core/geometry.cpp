@@ -1,5 +1,7 @@
 #include <pcl_simplex/core/geometry.h>
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -122,22 +124,31 @@ computeVertexGeometry(const Vec3& p, const Vec3& p1, const Vec3& p2, const Vec3&
 }
 
 double
-lFunction(double r, double d, double phi)
+lFunction(double r, double d, double phi, bool near_root)
 {
   if (!(r > 0.0) || !std::isfinite(r) || !std::isfinite(d) || !std::isfinite(phi))
     return 0.0;
   const double q = r * r - d * d;
   const double sp = std::sin(phi), cp = std::cos(phi);
-  const double s = std::sqrt(std::max(0.0, r * r * cp * cp + q * sp * sp));
   const double cap = kMaxHeightOverRadius * r;
+  // h = num / sp, guarded against sp -> 0 (a vertex at the antipode of its circumsphere).
+  auto over_sin = [&](double num) {
+    return std::abs(sp) * cap > std::abs(num) ? num / sp : std::copysign(cap, sp == 0.0 ? num : num * sp);
+  };
+  const double radicand = r * r * cp * cp + q * sp * sp;
   double L;
-  if (cp >= 0.0) {
-    const double den = s + r * cp;
-    L = den > 0.0 ? q * sp / den : 0.0;
-  }
+  if (radicand < 0.0)
+    L = over_sin(-r * cp); // no height has this angle over this foot: the double root
   else {
-    const double num = s - r * cp; // > 0
-    L = std::abs(sp) * cap > num ? num / sp : std::copysign(cap, sp == 0.0 ? 1.0 : sp);
+    const double s = std::sqrt(radicand);
+    if (near_root && q < 0.0 && cp < 0.0)
+      L = q * sp / (r * cp - s); // den < 0: no cancellation
+    else if (cp >= 0.0) {
+      const double den = s + r * cp;
+      L = den > 0.0 ? q * sp / den : 0.0;
+    }
+    else
+      L = over_sin(s - r * cp); // s - r cos phi > 0
   }
   return std::clamp(L, -cap, cap);
 }
@@ -194,21 +205,21 @@ vertexGeometry(const SimplexMesh& mesh, VertexId v)
 }
 
 void
-computeGeometry(const SimplexMesh& mesh, SimplexGeometry& geometry)
+computeGeometry(const SimplexMesh& mesh, SimplexGeometry& geometry, int threads)
 {
   const long n = static_cast<long>(mesh.vertexCapacity());
   geometry.resize(static_cast<std::size_t>(n));
   const auto& pos = mesh.positions();
-  const auto& twin = mesh.rawTwin();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(detail::threadCount(threads))
   for (long i = 0; i < n; ++i) {
     const std::size_t v = static_cast<std::size_t>(i);
-    if (!mesh.isAlive(VertexId(static_cast<std::uint32_t>(v)))) {
+    const VertexId vid(static_cast<std::uint32_t>(v));
+    if (!mesh.isAlive(vid)) {
       geometry.flags[v] = kDegenerateNeighbors;
       continue;
     }
-    const VertexGeometry g =
-        computeVertexGeometry(pos[v], pos[twin[3 * v] / 3], pos[twin[3 * v + 1] / 3], pos[twin[3 * v + 2] / 3]);
+    const VertexGeometry g = computeVertexGeometry(pos[v], pos[mesh.neighbor(vid, 0).idx()],
+                                                   pos[mesh.neighbor(vid, 1).idx()], pos[mesh.neighbor(vid, 2).idx()]);
     geometry.normal[v] = g.normal;
     geometry.circle_center[v] = g.circle_center;
     geometry.circle_radius[v] = g.circle_radius;

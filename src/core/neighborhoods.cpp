@@ -12,7 +12,6 @@ computeNeighborhoods(const SimplexMesh& mesh, int rings)
   nb.rings = rings;
   const std::size_t n = mesh.vertexCapacity();
   nb.offsets.assign(n + 1, 0);
-  const auto& twin = mesh.rawTwin();
   std::vector<std::uint32_t> mark(n, kInvalidIndex);
   std::vector<std::uint32_t> frontier, next;
   for (std::uint32_t v = 0; v < n; ++v) {
@@ -25,7 +24,7 @@ computeNeighborhoods(const SimplexMesh& mesh, int rings)
       next.clear();
       for (std::uint32_t u : frontier)
         for (int i = 0; i < 3; ++i) {
-          const std::uint32_t w = twin[3 * u + i] / 3;
+          const std::uint32_t w = mesh.neighbor(VertexId(u), i).idx();
           if (mark[w] == v)
             continue;
           mark[w] = v;

@@ -62,17 +62,14 @@ facePoint(const SimplexMesh& mesh, FaceId f)
 }
 
 bool
-isOutputFace(const SimplexMesh& mesh, FaceId f, const std::vector<std::uint8_t>* omit_faces)
+isOutputFace(const SimplexMesh& mesh, FaceId f, FaceProperty<std::uint8_t> omit_faces)
 {
-  return mesh.isAlive(f) && !mesh.isBoundary(f) && !(omit_faces && (*omit_faces)[f.idx()] != 0);
+  return mesh.isAlive(f) && !mesh.isBoundary(f) && !(omit_faces && omit_faces[f] != 0);
 }
 
 std::vector<std::uint8_t>
-outputVertices(const SimplexMesh& mesh, const std::vector<std::uint8_t>* omit_faces)
+outputVertices(const SimplexMesh& mesh, FaceProperty<std::uint8_t> omit_faces)
 {
-  if (omit_faces && omit_faces->size() < mesh.faceCapacity())
-    throw InvalidInputError("omitted-face flags cover " + std::to_string(omit_faces->size()) + " faces, expected " +
-                            std::to_string(mesh.faceCapacity()));
   std::vector<std::uint8_t> used(mesh.vertexCapacity(), 0);
   for (VertexId v : mesh.vertices())
     for (int i = 0; i < 3 && !used[v.idx()]; ++i)
@@ -82,7 +79,7 @@ outputVertices(const SimplexMesh& mesh, const std::vector<std::uint8_t>* omit_fa
 
 TriangleMesh
 toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std::uint32_t>* hole_vertices,
-               const std::vector<std::uint8_t>* omit_faces)
+               FaceProperty<std::uint8_t> omit_faces)
 {
   TriangleMesh out;
   if (hole_vertices)

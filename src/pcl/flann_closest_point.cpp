@@ -17,9 +17,6 @@ struct FlannClosestPoint::Impl
 {
   using Index = flann::Index<flann::L2_Simple<float>>;
   std::unique_ptr<Index> index;
-  mutable std::vector<float> queries;
-  mutable std::vector<int> indices;
-  mutable std::vector<float> distances;
 };
 
 FlannClosestPoint::FlannClosestPoint(const std::vector<Vec3>& points) : impl_(std::make_unique<Impl>())
@@ -41,41 +38,40 @@ FlannClosestPoint::FlannClosestPoint(const std::vector<Vec3>& points) : impl_(st
 
 FlannClosestPoint::~FlannClosestPoint() = default;
 
-void
-FlannClosestPoint::setNeighbors(int k)
-{
-  if (k < 1 || k > 64)
-    throw InvalidInputError("FlannClosestPoint: neighbours = " + std::to_string(k) + ", expected 1 to 64");
-  k_ = std::min<int>(k, static_cast<int>(size()));
-}
-
 bool
 FlannClosestPoint::closest(const Vec3& query, double max_distance, Vec3& point) const
 {
-  float q[3] = {static_cast<float>(query.x), static_cast<float>(query.y), static_cast<float>(query.z)};
-  if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]))
-    return false;
-  int index = -1;
-  float dist = 0.0f;
-  flann::Matrix<float> qm(q, 1, 3);
-  flann::Matrix<int> im(&index, 1, 1);
-  flann::Matrix<float> dm(&dist, 1, 1);
-  flann::SearchParams params(-1, 0.0f, false);
-  impl_->index->knnSearch(qm, im, dm, 1, params);
-  if (index < 0 || static_cast<double>(dist) > max_distance * max_distance)
-    return false;
-  point = {points_[3 * index], points_[3 * index + 1], points_[3 * index + 2]};
-  return true;
+  return nearest(query, 1, max_distance, &point) == 1;
+}
+
+std::size_t
+FlannClosestPoint::nearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points) const
+{
+  std::uint32_t count = 0;
+  nearestBatch(&query, 1, k, max_distance, points, &count, 1);
+  return count;
 }
 
 void
-FlannClosestPoint::closestBatch(const Vec3* queries, std::size_t n, double max_distance, Vec3* points,
-                                std::uint8_t* found) const
+FlannClosestPoint::nearestBatch(const Vec3* queries, std::size_t n, std::size_t k, double max_distance, Vec3* points,
+                                std::uint32_t* counts, int threads) const
 {
-  if (n == 0)
+  if (n == 0 || k == 0) {
+    std::fill(counts, counts + n, 0u);
     return;
-  auto& q = impl_->queries;
-  q.resize(3 * n);
+  }
+  if (k > maxNeighbors())
+    throw InvalidInputError("FlannClosestPoint: k = " + std::to_string(k) + ", expected at most 64");
+  const std::size_t kk = std::min(k, size());
+  // Buffers of the calling thread, reused between calls (grow only): several threads may query at once.
+  thread_local std::vector<float> q, distances;
+  thread_local std::vector<int> indices;
+  if (q.size() < 3 * n)
+    q.resize(3 * n);
+  if (indices.size() < n * kk) {
+    indices.resize(n * kk);
+    distances.resize(n * kk);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     q[3 * i] = static_cast<float>(queries[i].x);
     q[3 * i + 1] = static_cast<float>(queries[i].y);
@@ -83,33 +79,35 @@ FlannClosestPoint::closestBatch(const Vec3* queries, std::size_t n, double max_d
     if (!std::isfinite(q[3 * i]) || !std::isfinite(q[3 * i + 1]) || !std::isfinite(q[3 * i + 2]))
       q[3 * i] = q[3 * i + 1] = q[3 * i + 2] = 0.0f; // answered, then rejected below
   }
-  const std::size_t k = static_cast<std::size_t>(k_);
-  impl_->indices.assign(n * k, -1);
-  impl_->distances.assign(n * k, 0.0f);
   flann::Matrix<float> qm(q.data(), n, 3);
-  flann::Matrix<int> im(impl_->indices.data(), n, k);
-  flann::Matrix<float> dm(impl_->distances.data(), n, k);
-  flann::SearchParams params(-1, 0.0f, false);
+  flann::Matrix<int> im(indices.data(), n, kk);
+  flann::Matrix<float> dm(distances.data(), n, kk);
+  flann::SearchParams params(-1, 0.0f, true); // sorted: nearest first
 #ifdef _OPENMP
-  params.cores = omp_get_max_threads();
+  params.cores = threads > 0 ? threads : omp_get_max_threads();
+#else
+  params.cores = 1;
+  (void)threads;
 #endif
-  impl_->index->knnSearch(qm, im, dm, k, params);
+  impl_->index->knnSearch(qm, im, dm, kk, params);
   const double r2 = max_distance * max_distance;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 sum{0, 0, 0};
-    int count = 0;
-    for (std::size_t j = 0; j < k; ++j) {
-      const int idx = impl_->indices[i * k + j];
-      if (idx < 0 || static_cast<double>(impl_->distances[i * k + j]) > r2)
-        continue;
-      sum += Vec3{points_[3 * idx], points_[3 * idx + 1], points_[3 * idx + 2]};
-      ++count;
-    }
-    const bool ok = count > 0 && isFinite(queries[i]);
-    found[i] = ok ? 1 : 0;
-    if (ok)
-      points[i] = sum / static_cast<double>(count);
+    std::uint32_t c = 0;
+    if (isFinite(queries[i]))
+      for (std::size_t j = 0; j < kk; ++j) {
+        const int idx = indices[i * kk + j];
+        if (idx < 0 || static_cast<double>(distances[i * kk + j]) > r2)
+          continue;
+        points[i * k + c++] = Vec3{points_[3 * idx], points_[3 * idx + 1], points_[3 * idx + 2]};
+      }
+    counts[i] = c;
   }
+}
+
+std::unique_ptr<ClosestPointQuery>
+makeFlannClosestPoint(const std::vector<Vec3>& points)
+{
+  return std::make_unique<FlannClosestPoint>(points);
 }
 
 } // namespace pcl_simplex

@@ -9,7 +9,7 @@ namespace pcl_simplex {
 
 void
 toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
-              const std::vector<std::uint8_t>* omit_faces)
+              FaceProperty<std::uint8_t> omit_faces)
 {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   output.polygons.clear();

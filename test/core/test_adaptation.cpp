@@ -76,9 +76,7 @@ SimplexMesh
 relaxOnEllipsoid(double gamma, int steps)
 {
   SimplexMesh m = ellipsoid(5);
-  DeformationState state;
-  state.reset(m);
-  Deformer deformer(m, state);
+  Deformer deformer(m);
   DeformationParams params;
   params.alpha = 0.3;
   params.beta = 0.0;
@@ -89,7 +87,7 @@ relaxOnEllipsoid(double gamma, int steps)
   for (int it = 0; it < steps; ++it) {
     if (it % 10 == 0) {
       computeGeometry(m, g);
-      adaptReferenceMetrics(m, g, state.reference_eps, gamma);
+      adaptReferenceMetrics(m, g, gamma);
     }
     deformer.step();
     for (VertexId v : m.vertices())
@@ -161,14 +159,17 @@ TEST(Adaptation, GammaZeroLeavesMetricsUnchanged)
   SimplexMesh m = ellipsoid(4);
   SimplexGeometry g;
   computeGeometry(m, g);
-  std::vector<std::array<double, 3>> eps(m.vertexCapacity(), {{0.2, 0.3, 0.5}});
-  const auto before = eps;
-  adaptReferenceMetrics(m, g, eps, 0.0);
-  EXPECT_EQ(eps, before);
-  EXPECT_THROW(adaptReferenceMetrics(m, g, eps, -0.1), InvalidInputError);
-  EXPECT_THROW(adaptReferenceMetrics(m, g, eps, std::nan("")), InvalidInputError);
-  std::vector<std::array<double, 3>> small(3);
-  EXPECT_THROW(adaptReferenceMetrics(m, g, small, 0.1), InvalidInputError);
+  const SolverState state = SolverState::of(m);
+  for (VertexId v : m.vertices())
+    state.reference_eps[v] = {{0.2, 0.3, 0.5}};
+  const auto before = state.reference_eps.vector();
+  adaptReferenceMetrics(m, g, 0.0);
+  EXPECT_EQ(state.reference_eps.vector(), before);
+  EXPECT_THROW(adaptReferenceMetrics(m, g, -0.1), InvalidInputError);
+  EXPECT_THROW(adaptReferenceMetrics(m, g, std::nan("")), InvalidInputError);
+  SimplexGeometry small;
+  small.resize(3);
+  EXPECT_THROW(adaptReferenceMetrics(m, small, 0.1), InvalidInputError);
 }
 
 TEST(Adaptation, SphereKeepsUniformMetrics)
@@ -177,12 +178,11 @@ TEST(Adaptation, SphereKeepsUniformMetrics)
   SimplexMesh m = geodesicSphere(4, 3.0);
   SimplexGeometry g;
   computeGeometry(m, g);
-  DeformationState state;
-  state.reset(m);
+  const SolverState state = SolverState::of(m);
   for (int i = 0; i < 10; ++i)
-    adaptReferenceMetrics(m, g, state.reference_eps, 0.25);
+    adaptReferenceMetrics(m, g, 0.25);
   for (VertexId v : m.vertices())
-    for (double e : state.reference_eps[v.idx()])
+    for (double e : state.reference_eps[v])
       EXPECT_NEAR(e, 1.0 / 3.0, 1e-9);
 }
 
@@ -193,17 +193,16 @@ TEST(Adaptation, MetricsFollowCurvatureOnEllipsoid)
   SimplexMesh m = ellipsoid(5);
   SimplexGeometry g;
   computeGeometry(m, g);
-  DeformationState state;
-  state.reset(m);
+  const SolverState state = SolverState::of(m);
   for (int i = 0; i < 20; ++i)
-    adaptReferenceMetrics(m, g, state.reference_eps, 0.15);
-  expectValidMetrics(m, state.reference_eps);
+    adaptReferenceMetrics(m, g, 0.15);
+  expectValidMetrics(m, state.reference_eps.vector());
   int agree = 0, tested = 0;
   for (VertexId v : m.vertices()) {
     const double x = std::abs(m.position(v).x);
     if (x < 0.5 || x > 2.7)
       continue; // flat-ish middle band and the umbilic tips are ambiguous
-    const auto& e = state.reference_eps[v.idx()];
+    const auto& e = state.reference_eps[v];
     const int kmax = static_cast<int>(std::max_element(e.begin(), e.end()) - e.begin());
     int kfar = 0;
     for (int k = 1; k < 3; ++k)
@@ -253,10 +252,9 @@ TEST(Adaptation, NoNaNOnFlatAndCurvedMeshes)
   for (double gamma : {0.03, 0.1, 0.25}) {
     for (const SimplexMesh& base : meshes) {
       SimplexMesh m = base;
-      DeformationState state;
-      state.reset(m);
-      const auto contour_before = state.reference_eps;
-      Deformer deformer(m, state);
+      const SolverState state = SolverState::of(m);
+      const auto contour_before = state.reference_eps.vector();
+      Deformer deformer(m);
       DeformationParams params;
       params.constraint = ShapeConstraint::NormalDiscontinuity;
       params.beta = 0.0;
@@ -265,15 +263,15 @@ TEST(Adaptation, NoNaNOnFlatAndCurvedMeshes)
       for (int it = 0; it < 60; ++it) {
         if (it % 10 == 0) {
           computeGeometry(m, g);
-          adaptReferenceMetrics(m, g, state.reference_eps, gamma);
-          expectValidMetrics(m, state.reference_eps);
+          adaptReferenceMetrics(m, g, gamma);
+          expectValidMetrics(m, state.reference_eps.vector());
         }
         ASSERT_NO_THROW(deformer.step());
       }
       for (VertexId v : m.vertices()) {
         ASSERT_TRUE(isFinite(m.position(v)));
         if (m.isBoundaryVertex(v)) { // contour vertices keep the (1/2, 1/2, 0) pattern
-          EXPECT_EQ(state.reference_eps[v.idx()], contour_before[v.idx()]);
+          EXPECT_EQ(state.reference_eps[v], contour_before[v.idx()]);
         }
       }
     }
@@ -285,12 +283,11 @@ TEST(Adaptation, FlatPlaneKeepsUniformMetrics)
   SimplexMesh m = planePatch(2.0, 2.0, 8, 8);
   SimplexGeometry g;
   computeGeometry(m, g);
-  DeformationState state;
-  state.reset(m);
-  const auto before = state.reference_eps;
+  const SolverState state = SolverState::of(m);
+  const auto before = state.reference_eps.vector();
   for (int i = 0; i < 5; ++i)
-    adaptReferenceMetrics(m, g, state.reference_eps, 0.25);
-  EXPECT_EQ(state.reference_eps, before) << "H = 0 everywhere: the guard must give delta = 0";
+    adaptReferenceMetrics(m, g, 0.25);
+  EXPECT_EQ(state.reference_eps.vector(), before) << "H = 0 everywhere: the guard must give delta = 0";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -353,7 +350,7 @@ TEST(Adaptation, CriterionSmallForFlatFittedRoundFaces)
 
 TEST(Adaptation, CountFacesAboveAndRegion)
 {
-  const SimplexMesh sphere = geodesicSphere(3);
+  SimplexMesh sphere = geodesicSphere(3);
   SimplexGeometry g;
   computeGeometry(sphere, g);
   const auto c = refinementCriterion(sphere, g, {}, 0.0);
@@ -367,8 +364,8 @@ TEST(Adaptation, CountFacesAboveAndRegion)
   EXPECT_GT(half, sphere.numSurfaceFaces() / 3);
   EXPECT_LT(half, 2 * sphere.numSurfaceFaces() / 3);
   RefinementRegion mask;
-  mask.face_mask.assign(sphere.faceCapacity(), 0);
-  mask.face_mask[0] = mask.face_mask[5] = 1;
+  mask.face_mask = sphere.faceProperty<std::uint8_t>("f:test_mask", 0);
+  mask.face_mask[FaceId(0)] = mask.face_mask[FaceId(5)] = 1;
   EXPECT_EQ(countFacesAbove(sphere, c, -1.0, mask), 2u);
 }
 
@@ -643,4 +640,25 @@ TEST(Adaptation, CoarsenUndoesRefinementOnFlatRegions)
   coarsen(s, cs, 1e9, 170);
   EXPECT_GE(s.numVertices(), 170u);
   EXPECT_VALID(s);
+}
+
+TEST(Adaptation, EquationEightDividesByTheVertexCurvature)
+{
+  // Delingette (1994) eq. 8-9 on one vertex with |H_i| = 0.5 and neighbours |H| = 1, 2, 3,
+  // gamma = 0.15: |Hbar| = 2, delta = (1 - 2, 2 - 2, 3 - 2) / 0.5 = (-2, 0, 2),
+  // eps* = 1/3 + 0.15 delta = (1/30, 1/3, 19/30), and from eps~ = 1/3 half a step toward it:
+  // (11/60, 1/3, 29/60), inside [0.05, 0.833] so the projection keeps it.
+  SimplexMesh m = geodesicSphere(3);
+  SimplexGeometry g;
+  computeGeometry(m, g);
+  const VertexId v(17);
+  std::fill(g.mean_curvature.begin(), g.mean_curvature.end(), 1.0);
+  g.mean_curvature[v.idx()] = 0.5;
+  for (int k = 0; k < 3; ++k)
+    g.mean_curvature[m.neighbor(v, k).idx()] = (k + 1.0) * (k == 1 ? -1.0 : 1.0); // |H| matters, not its sign
+  adaptReferenceMetrics(m, g, 0.15);
+  const auto eps = SolverState::of(m).reference_eps[v];
+  EXPECT_NEAR(eps[0], 11.0 / 60.0, 1e-12);
+  EXPECT_NEAR(eps[1], 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(eps[2], 29.0 / 60.0, 1e-12);
 }

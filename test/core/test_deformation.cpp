@@ -37,6 +37,15 @@ ellipsoidDistance(const Vec3& p, double a, double b, double c)
   return std::abs(F) / norm(grad);
 }
 
+/** Inputs that make the fit use query (no point set aside). */
+ReconstructionInputs
+fixedQuery(const ClosestPointQuery& query)
+{
+  ReconstructionInputs in;
+  in.query = &query;
+  return in;
+}
+
 void
 run(Deformer& d, int steps)
 {
@@ -52,9 +61,7 @@ TEST(Deformation, ConvergesOntoSphereOfAnotherRadius)
   const std::vector<Vec3> pts = ellipsoidPoints(4000, R, R, R, 1);
   BruteForceClosestPoint data(pts);
   SimplexMesh m = geodesicSphere(4, 2.5);
-  DeformationState state;
-  state.reset(m);
-  Deformer d(m, state);
+  Deformer d(m);
   DeformationParams p;
   p.distance = 2.0;
   d.setParams(p);
@@ -74,9 +81,7 @@ TEST(Deformation, ConvergesOntoEllipsoidWithDataAttraction)
   const std::vector<Vec3> pts = ellipsoidPoints(6000, a, b, c, 2);
   BruteForceClosestPoint data(pts);
   SimplexMesh m = geodesicSphere(5, 2.4);
-  DeformationState state;
-  state.reset(m);
-  Deformer d(m, state);
+  Deformer d(m);
   DeformationParams p;
   p.distance = 1.5;
   p.data_attraction = 1.0;
@@ -101,9 +106,7 @@ TEST(Deformation, NormalContinuityFlattensABump)
       p.z = m.isBoundaryVertex(v) ? 0.0 : 0.5 * std::exp(-(p.x * p.x + p.y * p.y) / 0.5);
       m.setPosition(v, p);
     }
-    DeformationState state;
-    state.reset(m);
-    Deformer d(m, state);
+    Deformer d(m);
     DeformationParams p;
     p.constraint = c;
     d.setParams(p);
@@ -134,9 +137,7 @@ TEST(Deformation, MeanCurvatureContinuityKeepsSphereVolume)
   for (ShapeConstraint c : {ShapeConstraint::MeanCurvatureContinuity, ShapeConstraint::NormalContinuity}) {
     SimplexMesh m = perturbedSphere();
     const double v0 = signedVolume(m);
-    DeformationState state;
-    state.reset(m);
-    Deformer d(m, state);
+    Deformer d(m);
     DeformationParams p;
     p.constraint = c;
     p.rigidity = 2;
@@ -157,10 +158,9 @@ TEST(Deformation, ShapeMemoryRestoresAPerturbedShape)
     const Vec3 p = m.position(v);
     m.setPosition(v, {1.6 * p.x, p.y, 0.8 * p.z}); // an ellipsoid as the reference shape
   }
-  DeformationState state;
-  state.reset(m);
-  state.captureReferenceShape(m);
-  const std::vector<double> phi0 = state.reference_phi;
+  captureReferenceShape(m);
+  const SolverState state = SolverState::of(m);
+  const std::vector<double> phi0 = state.reference_phi.vector();
   std::mt19937 rng(9);
   std::normal_distribution<double> g(0.0, 0.02);
   SimplexGeometry geo;
@@ -168,7 +168,7 @@ TEST(Deformation, ShapeMemoryRestoresAPerturbedShape)
     computeGeometry(m, geo);
     m.setPosition(v, m.position(v) + g(rng) * vertexGeometry(m, v).normal);
   }
-  state.previous = m.positions();
+  state.stop();
   auto phiError = [&] {
     computeGeometry(m, geo);
     double e = 0.0;
@@ -177,7 +177,7 @@ TEST(Deformation, ShapeMemoryRestoresAPerturbedShape)
     return e / m.numVertices();
   };
   const double before = phiError();
-  Deformer d(m, state);
+  Deformer d(m);
   DeformationParams p;
   p.constraint = ShapeConstraint::ShapeMemory;
   d.setParams(p);
@@ -200,9 +200,7 @@ TEST(Deformation, OutliersBeyondDDoNotMoveTheMesh)
   auto fit = [&](const std::vector<Vec3>& pts) {
     BruteForceClosestPoint data(pts);
     SimplexMesh m = geodesicSphere(4, 1.02 * R);
-    DeformationState state;
-    state.reset(m);
-    Deformer d(m, state);
+    Deformer d(m);
     DeformationParams p;
     p.distance = D;
     p.data_attraction = 1.0;
@@ -229,9 +227,7 @@ TEST(Deformation, StableAndFiniteForAnyValidParameters)
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   for (int trial = 0; trial < 8; ++trial) {
     SimplexMesh m = geodesicSphere(3, 2.0);
-    DeformationState state;
-    state.reset(m);
-    Deformer d(m, state);
+    Deformer d(m);
     DeformationParams p;
     p.alpha = u01(rng);
     p.beta = u01(rng);
@@ -258,9 +254,7 @@ TEST(Deformation, DeterministicForAGivenInput)
   BruteForceClosestPoint data(pts);
   auto fit = [&] {
     SimplexMesh m = geodesicSphere(3, 2.0);
-    DeformationState state;
-    state.reset(m);
-    Deformer d(m, state);
+    Deformer d(m);
     DeformationParams p;
     p.distance = 1.0;
     p.data_attraction = 1.0;
@@ -276,9 +270,7 @@ TEST(Deformation, DeterministicForAGivenInput)
 TEST(Deformation, NonFinitePositionStopsWithAnError)
 {
   SimplexMesh m = geodesicSphere(2, 1.0);
-  DeformationState state;
-  state.reset(m);
-  Deformer d(m, state);
+  Deformer d(m);
   m.setPosition(VertexId(3), {std::nan(""), 0.0, 0.0});
   EXPECT_THROW(d.step(), NumericalError);
 }
@@ -343,14 +335,17 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   const std::vector<Vec3> pts = ellipsoidPoints(5000, a, b, c, 12);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
-  p.initial_vertices = 180;
+  p.approach.initial_vertices = 180;
   p.max_vertices = 800;
-  p.iterations = 150;
+  p.dynamics.iterations = 150;
   int calls = 0;
-  const ReconstructionResult r = reconstructSurface(pts, data, p, nullptr, [&](const ProgressInfo&) {
+  ReconstructionInputs in;
+  in.query = &data;
+  in.progress = [&](const ProgressInfo&) {
     ++calls;
     return true;
-  });
+  };
+  const ReconstructionResult r = reconstructSurface(pts, p, in);
   EXPECT_VALID(r.mesh);
   EXPECT_GE(r.mesh.numVertices(), 720u); // 180 -> 720 uniformly, then adaptive refinement
   EXPECT_LE(r.mesh.numVertices(), 800u); // never above max_vertices
@@ -395,11 +390,11 @@ ReconstructionParams
 coarseningParams(int max_vertices)
 {
   ReconstructionParams p;
-  p.initial_vertices = 180;
+  p.approach.initial_vertices = 180;
   p.max_vertices = max_vertices;
-  p.iterations = 100;
-  p.refine = 0.002;
-  p.coarsen = 0.0;
+  p.dynamics.iterations = 100;
+  p.refinement.threshold = 0.002;
+  p.coarsening.threshold = 0.0;
   return p;
 }
 
@@ -411,11 +406,11 @@ TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
   const std::vector<Vec3> pts = bumpySpherePoints(8000, 14);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
-  p.initial_vertices = 180;
+  p.approach.initial_vertices = 180;
   p.max_vertices = 1500;
-  p.iterations = 120;
-  p.refine = 0.005;
-  const ReconstructionResult r = reconstructSurface(pts, data, p);
+  p.dynamics.iterations = 120;
+  p.refinement.threshold = 0.005;
+  const ReconstructionResult r = reconstructSurface(pts, p, fixedQuery(data));
   EXPECT_VALID(r.mesh);
   EXPECT_GT(r.refinement_passes, 0);
   EXPECT_GT(r.mesh.numVertices(), 720u);
@@ -431,11 +426,19 @@ TEST(Reconstruction, CoarseningAtTheBudgetMovesVerticesToTheBump)
   const std::vector<Vec3> pts = bumpySpherePoints(6000, 21);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p = coarseningParams(600);
-  const ReconstructionResult plain = reconstructSurface(pts, data, p);
-  p.coarsen = 100.0; // the far side's faces (criterion ~ area x curvature of a coarse unit sphere) qualify
-  p.coarsen_cycles = 6;
-  const ReconstructionResult coarsened = reconstructSurface(pts, data, p);
-  EXPECT_VALID(coarsened.mesh);
+  const ReconstructionResult plain = reconstructSurface(pts, p, fixedQuery(data));
+  p.coarsening.threshold = 100.0; // the far side's faces (criterion ~ area x curvature of a coarse unit sphere) qualify
+  p.coarsening.cycles = 6;
+  const ReconstructionResult coarsened = reconstructSurface(pts, p, fixedQuery(data));
+  EXPECT_VALID(coarsened.mesh); // the validator also checks every property's size
+  // The fit refined and coarsened: its solver state and the opening flags are properties whose
+  // sizes still match the element counts.
+  EXPECT_GT(coarsened.refined_faces, 0u);
+  EXPECT_TRUE(coarsened.mesh.getVertexProperty<Vec3>("v:velocity"));
+  EXPECT_TRUE((coarsened.mesh.getVertexProperty<std::array<double, 3>>("v:reference_eps")));
+  EXPECT_EQ(coarsened.mesh.vertexProperties().size(), coarsened.mesh.vertexCapacity());
+  EXPECT_EQ(coarsened.mesh.faceProperties().size(), coarsened.mesh.faceCapacity());
+  EXPECT_EQ(coarsened.mesh.dartProperties().size(), 3 * coarsened.mesh.vertexCapacity());
   EXPECT_EQ(plain.coarsened_vertices, 0u);
   EXPECT_GT(coarsened.coarsened_vertices, 0u);
   EXPECT_LE(coarsened.mesh.numVertices(), 600u);
@@ -452,15 +455,15 @@ TEST(Reconstruction, CoarseningCyclesStopWhenTheyNoLongerPay)
   const std::vector<Vec3> pts = bumpySpherePoints(6000, 21);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p = coarseningParams(1500);
-  p.coarsen = 100.0;
-  p.coarsen_cycles = 200; // without the 2 % rule: 200 cycles, 17,000 vertices removed
-  p.refine_passes = 400;
-  const ReconstructionResult r = reconstructSurface(pts, data, p);
+  p.coarsening.threshold = 100.0;
+  p.coarsening.cycles = 200; // without the 2 % rule: 200 cycles, 17,000 vertices removed
+  p.refinement.passes = 400;
+  const ReconstructionResult r = reconstructSurface(pts, p, fixedQuery(data));
   EXPECT_VALID(r.mesh);
   EXPECT_GT(r.coarsened_vertices, 0u);
   EXPECT_LT(r.refinement_passes, 40) << r.coarsened_vertices << " vertices coarsened";
-  p.coarsen = 0.0;
-  const ReconstructionResult plain = reconstructSurface(pts, data, p);
+  p.coarsening.threshold = 0.0;
+  const ReconstructionResult plain = reconstructSurface(pts, p, fixedQuery(data));
   EXPECT_GT(bumpDensityRatio(r.mesh), bumpDensityRatio(plain.mesh));
 }
 
@@ -469,17 +472,17 @@ TEST(Reconstruction, NeverMoreVerticesThanDataPoints)
   const std::vector<Vec3> pts = ellipsoidPoints(300, 1.0, 1.0, 1.0, 5);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
-  p.initial_vertices = 80;
+  p.approach.initial_vertices = 80;
   p.max_vertices = 5000;
-  p.iterations = 60;
-  const ReconstructionResult r = reconstructSurface(pts, data, p);
+  p.dynamics.iterations = 60;
+  const ReconstructionResult r = reconstructSurface(pts, p, fixedQuery(data));
   EXPECT_VALID(r.mesh);
   EXPECT_EQ(r.vertex_budget, 300u);
   EXPECT_LE(r.mesh.numVertices(), 300u);
   // The initial mesh is never cut down: 80 vertices on 50 points stay 80.
   const std::vector<Vec3> few(pts.begin(), pts.begin() + 50);
   BruteForceClosestPoint few_data(few);
-  const ReconstructionResult small = reconstructSurface(few, few_data, p);
+  const ReconstructionResult small = reconstructSurface(few, p, fixedQuery(few_data));
   EXPECT_EQ(small.vertex_budget, 80u);
   EXPECT_EQ(small.mesh.numVertices(), 80u);
 }
@@ -489,44 +492,210 @@ TEST(Reconstruction, CancelAndBadInput)
   const std::vector<Vec3> pts = ellipsoidPoints(500, 1.0, 1.0, 1.0, 13);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
-  p.initial_vertices = 80;
+  p.approach.initial_vertices = 80;
   p.max_vertices = 100;
-  const ReconstructionResult r = reconstructSurface(pts, data, p, nullptr, [](const ProgressInfo& i) { return i.iteration < 5; });
+  ReconstructionInputs in;
+  in.query = &data;
+  in.progress = [](const ProgressInfo& i) { return i.iteration < 5; };
+  const ReconstructionResult r = reconstructSurface(pts, p, in);
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(r.iterations, 5);
   EXPECT_VALID(r.mesh);
 
-  EXPECT_THROW(reconstructSurface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, data, p), InvalidInputError);
-  EXPECT_THROW(reconstructSurface(std::vector<Vec3>(10, Vec3{1, 2, 3}), data, p), InvalidInputError);
+  EXPECT_THROW(reconstructSurface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, p, fixedQuery(data)), InvalidInputError);
+  EXPECT_THROW(reconstructSurface(std::vector<Vec3>(10, Vec3{1, 2, 3}), p, fixedQuery(data)), InvalidInputError);
   std::vector<Vec3> nan_pts = pts;
   nan_pts[4].y = std::nan("");
-  EXPECT_THROW(reconstructSurface(nan_pts, data, p), InvalidInputError);
+  EXPECT_THROW(reconstructSurface(nan_pts, p, fixedQuery(data)), InvalidInputError);
   ReconstructionParams bad = p;
-  bad.alpha = 7.0;
-  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad.dynamics.alpha = 7.0;
+  EXPECT_THROW(reconstructSurface(pts, bad, fixedQuery(data)), InvalidInputError);
   bad = p;
-  bad.distance = 0.0;
-  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad.levels.distance = 0.0;
+  EXPECT_THROW(reconstructSurface(pts, bad, fixedQuery(data)), InvalidInputError);
   bad = p;
-  bad.gamma = -0.1;
-  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad.adaptation.gamma = -0.1;
+  EXPECT_THROW(reconstructSurface(pts, bad, fixedQuery(data)), InvalidInputError);
   bad = p;
-  bad.refine = std::nan("");
-  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
+  bad.refinement.threshold = std::nan("");
+  EXPECT_THROW(reconstructSurface(pts, bad, fixedQuery(data)), InvalidInputError);
   bad = p;
-  bad.min_rigidity = 9;
-  EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError);
-  // The clean-up and schedule parameters of this session: each out of range is rejected.
+  bad.levels.min_rigidity = 9;
+  EXPECT_THROW(reconstructSurface(pts, bad, fixedQuery(data)), InvalidInputError);
+  // The clean-up and schedule parameters: each out of range is rejected.
   for (int k = 0; k < 6; ++k) {
     bad = p;
     switch (k) {
-    case 0: bad.open_missing = -1.0; break;
-    case 1: bad.attraction_max_edge = std::nan(""); break;
-    case 2: bad.coarsen = -0.5; break;
-    case 3: bad.coarsen_cycles = -1; break;
-    case 4: bad.untangle_passes = 101; break;
-    default: bad.refine_passes = -1; break;
+    case 0: bad.cleanup.open_missing = -1.0; break;
+    case 1: bad.dynamics.attraction_max_edge = std::nan(""); break;
+    case 2: bad.coarsening.threshold = -0.5; break;
+    case 3: bad.coarsening.cycles = -1; break;
+    case 4: bad.cleanup.untangle_passes = 101; break;
+    default: bad.refinement.passes = -1; break;
     }
-    EXPECT_THROW(reconstructSurface(pts, data, bad), InvalidInputError) << "case " << k;
+    EXPECT_THROW(reconstructSurface(pts, bad, fixedQuery(data)), InvalidInputError) << "case " << k;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forces against the paper's equations: zero where the constraint already holds
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/** A simplex mesh on a convex trivalent polyhedron: each vertex's three neighbours ordered so
+  * that (P2 - P1) x (P3 - P1) points away from the centre (outward). */
+SimplexMesh
+convexTrivalent(const std::vector<Vec3>& p, std::vector<std::array<std::uint32_t, 3>> nb)
+{
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    auto& n = nb[v];
+    if (dot(cross(p[n[1]] - p[n[0]], p[n[2]] - p[n[0]]), p[v] - p[n[0]]) < 0.0)
+      std::swap(n[1], n[2]);
+  }
+  return SimplexMesh::fromNeighbors(p, nb);
+}
+
+/** Four points on the sphere of radius R around the origin: a tetrahedron (K4). */
+SimplexMesh
+tetrahedronOnSphere(const std::array<Vec3, 4>& p)
+{
+  return convexTrivalent({p[0], p[1], p[2], p[3]}, {{{1, 2, 3}}, {{0, 2, 3}}, {{0, 1, 3}}, {{0, 1, 2}}});
+}
+
+/** The normal part (along the neighbour-plane normal) of each vertex's internal force after one
+  * step with no data (beta = 0): the paper's (L(r, d, phi*) - L(r, d, phi)). */
+std::vector<double>
+normalForces(SimplexMesh m, ShapeConstraint c, int rigidity = 1)
+{
+  Deformer d(m);
+  DeformationParams p;
+  p.constraint = c;
+  p.rigidity = rigidity;
+  p.beta = 0.0;
+  d.setParams(p);
+  d.step();
+  std::vector<double> out;
+  for (VertexId v : m.vertices())
+    out.push_back(dot(d.internalForce()[v.idx()], d.geometry().normal[v.idx()]));
+  return out;
+}
+
+double
+maxAbs(const std::vector<double>& x)
+{
+  double m = 0.0;
+  for (double v : x)
+    m = std::max(m, std::abs(v));
+  return m;
+}
+
+} // namespace
+
+TEST(Forces, MeanCurvatureContinuityIsZeroOnInscribedPolyhedra)
+{
+  // Every vertex of a polyhedron inscribed in a sphere of radius R has H = 1/R (the circumsphere
+  // of a vertex and its neighbours is that sphere), so H* = H and the normal force must vanish,
+  // on the small cap (cube, phi = 1.23) and on the big cap (tetrahedron, phi = 1.91) alike.
+  const double R = 2.0;
+  const double t = R / std::sqrt(3.0);
+  std::vector<Vec3> cube;
+  std::vector<std::array<std::uint32_t, 3>> cube_nb;
+  for (std::uint32_t i = 0; i < 8; ++i) {
+    cube.push_back({(i & 1) ? t : -t, (i & 2) ? t : -t, (i & 4) ? t : -t});
+    cube_nb.push_back({{i ^ 1u, i ^ 2u, i ^ 4u}});
+  }
+  const SimplexMesh cube_mesh = convexTrivalent(cube, cube_nb);
+  EXPECT_VALID(cube_mesh);
+  const double s = std::sqrt(8.0) / 3.0;
+  const SimplexMesh tet = tetrahedronOnSphere({{{0, 0, R},
+                                               {R * s, 0, -R / 3},
+                                               {R * s * std::cos(2 * kPi / 3), R * s * std::sin(2 * kPi / 3), -R / 3},
+                                               {R * s * std::cos(4 * kPi / 3), R * s * std::sin(4 * kPi / 3), -R / 3}}});
+  EXPECT_VALID(tet);
+  const VertexGeometry top = vertexGeometry(tet, VertexId(0));
+  EXPECT_NEAR(top.phi, kPi - std::asin(std::sqrt(8.0) / 3.0), 1e-12); // the big cap
+  EXPECT_NEAR(top.mean_curvature, 1.0 / R, 1e-12);
+  EXPECT_NEAR(vertexGeometry(cube_mesh, VertexId(0)).phi, std::asin(std::sqrt(8.0) / 3.0), 1e-12);
+  for (int rigidity : {1, 2})
+    for (const SimplexMesh* m : {&cube_mesh, &tet})
+      EXPECT_LT(maxAbs(normalForces(*m, ShapeConstraint::MeanCurvatureContinuity, rigidity)), 1e-12 * R);
+}
+
+TEST(Forces, MeanCurvatureContinuityIsZeroOnGeodesicSpheres)
+{
+  // All vertices on the sphere: H = 1/R everywhere, at every resolution (the coarsest ones have
+  // vertices on the big cap of their neighbours' circle; tangential forces are not zero there,
+  // the normal ones must be).
+  for (int n = 1; n <= 6; ++n)
+    for (double R : {0.01, 1.0, 300.0}) {
+      const SimplexMesh m = geodesicSphere(n, R);
+      EXPECT_LT(maxAbs(normalForces(m, ShapeConstraint::MeanCurvatureContinuity)), 1e-10 * R) << "n " << n << " R " << R;
+    }
+}
+
+TEST(Forces, ZeroWithTheFootNearTheCircumcircle)
+{
+  // Vertex 0 and its neighbours on the unit sphere, its foot at d = 0.97 r from the centre of the
+  // neighbours' circle: H = 1 at every vertex, so no normal force, above the neighbours' plane
+  // (small cap) and below it (big cap).
+  const double z0 = 0.3, r = std::sqrt(1.0 - z0 * z0), d = 0.97 * r;
+  for (double side : {1.0, -1.0}) {
+    const double zp = side * std::sqrt(1.0 - d * d);
+    const std::array<Vec3, 4> p{{{d, 0.0, zp},
+                                 {r, 0.0 + 0.0, z0},
+                                 {r * std::cos(2 * kPi / 3), r * std::sin(2 * kPi / 3), z0},
+                                 {r * std::cos(4 * kPi / 3), r * std::sin(4 * kPi / 3), z0}}};
+    // Rotate the first neighbour away from vertex 0's azimuth so the four points are distinct.
+    std::array<Vec3, 4> q = p;
+    q[1] = {r * std::cos(0.5), r * std::sin(0.5), z0};
+    const SimplexMesh m = tetrahedronOnSphere(q);
+    ASSERT_TRUE(validate(m).ok());
+    const VertexGeometry g = vertexGeometry(m, VertexId(0));
+    EXPECT_NEAR(g.foot_distance / g.circle_radius, 0.97, 0.05);
+    EXPECT_NEAR(std::abs(g.mean_curvature), 1.0, 1e-9);
+    EXPECT_LT(maxAbs(normalForces(m, ShapeConstraint::MeanCurvatureContinuity)), 1e-10) << "side " << side;
+  }
+}
+
+TEST(Forces, LFunctionReproducesTheHeightOnBothRoots)
+{
+  // With the foot outside the circle (d > r) two heights share phi; lFunction() on the vertex's
+  // own root gives its height back exactly (the normal force of phi* = phi is zero).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.05, 3.0);
+  int near = 0, far = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const double r = u(rng), d = r * (1.0 + u(rng)), h = u(rng) * (rng() % 2 ? 1.0 : -1.0);
+    const double phi = std::atan2(2 * r * h, r * r - d * d - h * h);
+    const bool on_near = isNearRoot(r, d, h);
+    near += on_near;
+    far += !on_near;
+    EXPECT_NEAR(lFunction(r, d, phi, on_near), h, 1e-9 * (r + d + std::abs(h))) << "r " << r << " d " << d << " h " << h;
+  }
+  EXPECT_GT(near, 200);
+  EXPECT_GT(far, 200);
+}
+
+TEST(Forces, ShapeMemoryHoldsItsShapeExactly)
+{
+  // Memorised, the ellipsoid is an equilibrium: sum eps_j P_j + L(r, d, phi0) n = P at every
+  // vertex, so 300 steps move nothing (beyond rounding).
+  SimplexMesh m = geodesicSphere(6, 1.0);
+  for (VertexId v : m.vertices()) {
+    const Vec3 p = m.position(v);
+    m.setPosition(v, {1.6 * p.x, p.y, 0.6 * p.z});
+  }
+  captureReferenceShape(m);
+  const std::vector<Vec3> start = m.positions();
+  Deformer d(m);
+  DeformationParams p;
+  p.constraint = ShapeConstraint::ShapeMemory;
+  p.beta = 0.0;
+  d.setParams(p);
+  run(d, 300);
+  double moved = 0.0;
+  for (VertexId v : m.vertices())
+    moved = std::max(moved, norm(m.position(v) - start[v.idx()]));
+  EXPECT_LT(moved, 1e-9);
 }

@@ -87,10 +87,12 @@ TEST(MissingData, FlagsExactlyTheFacesWithoutNearbyData)
 TEST(MissingData, LeavingOutFacesGivesAManifoldWithOneBoundaryLoop)
 {
   const double R = 2.0;
-  const SimplexMesh m = geodesicSphere(8, R);
+  SimplexMesh m = geodesicSphere(8, R);
   const BruteForceClosestPoint query(sphereCap(R, 2.0, 60, 120));
-  const std::vector<std::uint8_t> away = facesAwayFromData(m, query, 0.2);
-  const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, &away);
+  const std::vector<std::uint8_t> away_flags = facesAwayFromData(m, query, 0.2);
+  const FaceProperty<std::uint8_t> away = m.addFaceProperty<std::uint8_t>("f:away", 0);
+  away.vector() = away_flags;
+  const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, away);
   const TriangleMeshCheck c = checkTriangleMesh(t);
   EXPECT_GT(c.boundary_edges, 0u);
   EXPECT_EQ(c.non_manifold_edges, 0u);
@@ -103,11 +105,9 @@ TEST(MissingData, LeavingOutFacesGivesAManifoldWithOneBoundaryLoop)
     for (int k = 0; k < 3; ++k)
       edges.insert(std::minmax(tri[k], tri[(k + 1) % 3]));
   EXPECT_EQ(static_cast<long>(t.points.size()) - static_cast<long>(edges.size()) + static_cast<long>(t.triangles.size()), 1);
-  // Without flags nothing changes; flags in Dual mode or too short are rejected.
+  // Without flags nothing changes; flags in Dual mode are rejected.
   EXPECT_EQ(toTriangleMesh(m).triangles.size(), 2 * m.numEdges());
-  EXPECT_THROW(toTriangleMesh(m, TriangulationMode::Dual, nullptr, &away), InvalidInputError);
-  const std::vector<std::uint8_t> short_flags(3, 0);
-  EXPECT_THROW(toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, &short_flags), InvalidInputError);
+  EXPECT_THROW(toTriangleMesh(m, TriangulationMode::Dual, nullptr, away), InvalidInputError);
 }
 
 TEST(MissingData, IsolatedVoidsStayClosed)

@@ -6,27 +6,25 @@
  *
  * Typical loop (the caller owns the deformation):
  * \code
+ *   Deformer deformer(mesh);
  *   for (int pass = 0; pass < max_passes; ++pass) {
  *     for (int it = 0; it < iterations; ++it) {
- *       if (it % 10 == 0) { computeGeometry(mesh, g); adaptReferenceMetrics(mesh, g, state.reference_eps, gamma); }
+ *       if (it % 10 == 0) adaptReferenceMetrics(mesh, deformer.geometry(), gamma);
  *       deformer.step();
  *     }
  *     computeGeometry(mesh, g);
  *     const auto c = refinementCriterion(mesh, g, deformer.dataDistance(), D);
  *     if (refine(mesh, c, threshold, max_vertices).faces_split == 0) break;
- *     state.reset(mesh); deformer.meshChanged();   // see "New vertex slots" below
  *   }
  * \endcode
  *
- * ## New vertex slots
- * Topology changes create vertices through SimplexMesh::addVertex(), which **recycles dead slots**:
- * the vertex capacity may stay the same although vertices were added, so a size check alone does
- * not detect the change (Deformer::meshChanged() only resets the state when the size changed).
- * Every function below that creates vertices returns their ids; their solver state should be
- * reference metrics (1/3, 1/3, 1/3) ((1/2, 1/2, 0) pattern for contour vertices, as
- * DeformationState::reset() does), previous position = position (zero velocity), weights 1.
+ * ## New elements
+ * Topology changes create vertices and faces through SimplexMesh::addVertex()/addFace(), which
+ * recycle dead slots and give them every property's default (property.h): the solver state of a
+ * new vertex is therefore "at rest, uniform reference metrics, weights 1" (solver_state.h) with no
+ * call from the caller, and the Deformer notices the change through SimplexMesh::revision().
  * Exchanges done by splitFace()/refine()/equalizeFaceDegrees() also move the two endpoints of each
- * exchanged edge (see equalizeFaceDegrees()); those old vertices keep their slots.
+ * exchanged edge (see equalizeFaceDegrees()); those vertices keep their slots and properties.
  */
 #pragma once
 
@@ -60,30 +58,28 @@ std::array<double, 3> projectReferenceMetrics(const std::array<double, 3>& eps);
   * with |H_k| the absolute mean curvature of neighbour k (CCW slot order) and
   * |Hbar_i| = (|H_1| + |H_2| + |H_3|) / 3:
   * \code
-  *   delta_k = (|H_k| - |Hbar_i|) / max(|H_i|, |Hbar_i|, 1e-9 / l)     (l = mean edge length of the mesh)
-  *   eps*_k  = 1/3 + gamma delta_k                                (sum_k eps*_k = 1)
-  *   eps~_k <- project(eps~_k + (eps*_k - eps~_k) / 2)            (projectReferenceMetrics)
+  *   delta_k = (|H_k| - |Hbar_i|) / max(|H_i|, 1e-9 / l)     (eq. 8; l = mean edge length of the mesh)
+  *   eps*_k  = 1/3 + gamma delta_k                             (sum_k eps*_k = 1)
+  *   eps~_k <- project(eps~_k + (eps*_k - eps~_k) / 2)         (eq. 9, projectReferenceMetrics)
   * \endcode
-  * **Flat-region guard.** The paper divides by |H_i|, which explodes (or gives 0/0) where the
-  * vertex itself is flat. Dividing by max(|H_i|, |Hbar_i|) equals the paper wherever |H_i| >= |Hbar_i|
-  * (and approximately wherever H varies smoothly), keeps delta_k in [-1, 2] everywhere (|H_k| <= 3|Hbar_i|),
-  * and is scale invariant. The floor 1e-9 / l makes a flat neighbourhood (all H = 0) give
-  * delta = 0 exactly, so plane patches keep eps*_k = 1/3 and never produce NaN.
+  * The division by |H_i| is the paper's: a vertex flatter than its neighbours migrates strongly
+  * toward the more curved ones. **Guard for |H_i| -> 0:** the floor 1e-9 / l (a curvature radius
+  * of 1e9 edge lengths) keeps the quotient finite, and the projection onto
+  * [kMinReferenceEps, kMaxReferenceEps] bounds whatever it gives, so a flat vertex among curved
+  * ones gets the bounds' most extreme metrics, never NaN; a flat neighbourhood (all H = 0) gives
+  * delta = 0 exactly, so plane patches keep eps*_k = 1/3.
   *
-  * eps~_k multiplies neighbour k in the tangential force (DeformationState::reference_eps), so a
-  * larger eps~_k pulls the vertex toward the more curved neighbour k: vertices concentrate where
-  * |H| is large. Contour vertices (touching a boundary face) keep their reference metrics (the
-  * (1/2, 1/2, 0) pattern of DeformationState::reset()); so do vertices flagged
-  * kDegenerateNeighbors and dead slots.
+  * eps~_k multiplies neighbour k in the tangential force ("v:reference_eps" of solver_state.h), so
+  * a larger eps~_k pulls the vertex toward the more curved neighbour k: vertices concentrate where
+  * |H| is large. Contour vertices (touching a boundary face), vertices flagged
+  * kDegenerateNeighbors and dead slots keep their values.
   *
-  * \param[in] mesh the mesh
+  * \param[in,out] mesh the mesh; its "v:reference_eps" property is updated (added if missing)
   * \param[in] geometry computeGeometry(mesh, geometry) of the current positions
-  * \param[in,out] reference_eps one triple per vertex slot (DeformationState::reference_eps)
   * \param[in] gamma adaptation gain, in [0, 1] (paper: 0.03 - 0.25). gamma == 0 disables the
   *            adaptation: the metrics are left exactly at their values.
-  * \throw InvalidInputError when gamma is out of range or an array is smaller than the vertex capacity. */
-void adaptReferenceMetrics(const SimplexMesh& mesh, const SimplexGeometry& geometry,
-                           std::vector<std::array<double, 3>>& reference_eps, double gamma);
+  * \throw InvalidInputError when gamma is out of range or geometry is smaller than the vertex capacity. */
+void adaptReferenceMetrics(SimplexMesh& mesh, const SimplexGeometry& geometry, double gamma);
 
 // ---------------------------------------------------------------------------------------------
 // Refinement criterion (§4.2)
@@ -142,8 +138,9 @@ std::vector<double> refinementCriterion(const SimplexMesh& mesh, const SimplexGe
 /** \brief Optional restriction of refine()/coarsen() to a part of the mesh. Default: everything. */
 struct RefinementRegion
 {
-  /** \brief By face slot at call time, non-zero = inside; empty = no mask; slots beyond it are outside. */
-  std::vector<std::uint8_t> face_mask;
+  /** \brief A face property of the mesh, non-zero = inside; an invalid handle = no mask. New faces
+    *  (made during a pass) take the property's default. */
+  FaceProperty<std::uint8_t> face_mask;
   /** \brief When true, only faces whose centroid lies in [box_min, box_max] are inside. */
   bool use_box = false;
   Vec3 box_min{0.0, 0.0, 0.0};

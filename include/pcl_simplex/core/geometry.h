@@ -20,7 +20,8 @@
  *    eps = 1/3, h = 0, phi = 0, H = 0, R = 0;
  *  - kPlanar (P in the neighbour plane, |h| <= 1e-12 * scale): phi = 0, H = 0, and R = 0 standing for
  *    an infinite circumsphere (the paper: "phi is null when P and its neighbours are coplanar");
- *  - kFootOutside (d > r): reported; L then returns the far root (see lFunction()).
+ *  - kFootOutside (d > r): reported; two heights then share the same phi, and lFunction() takes
+ *    the one asked for (isNearRoot() tells which one a vertex is on).
  */
 #pragma once
 
@@ -64,14 +65,30 @@ bool circumcircle(const Vec3& a, const Vec3& b, const Vec3& c, Vec3& center, dou
 
 /** \brief Height of a vertex above its neighbour plane given (r, d, phi): the L function.
   *
-  * Singularity-free form, q = r^2 - d^2, s = sqrt(max(0, r^2 cos^2 phi + q sin^2 phi)):
-  *   cos phi >= 0:  L = q sin phi / (s + r cos phi)
-  *   cos phi <  0:  L = (s - r cos phi) / sin phi
-  * Both are the root of h^2 sin phi + 2 r h cos phi - q sin phi = 0 that is continuous in phi and
-  * equals h for every configuration with d < r. With d = 0, L = r tan(phi / 2). For d > r the far
-  * root is returned. |L| is capped at 1e6 r near phi = pi (a vertex at the antipode). Finite for any
-  * finite input; 0 when r == 0. */
-double lFunction(double r, double d, double phi);
+  * The heights h with simplex angle phi over a circle of radius r, foot at distance d from its
+  * centre, are the roots of h^2 sin phi + 2 r h cos phi - q sin phi = 0, q = r^2 - d^2. With
+  * s = sqrt(max(0, r^2 cos^2 phi + q sin^2 phi)), in forms free of cancellation:
+  * \code
+  *   far root   L+ = q sin phi / (s + r cos phi)   (cos phi >= 0)   =  (s - r cos phi) / sin phi   (cos phi < 0)
+  *   near root  L- = q sin phi / (r cos phi - s)   (d > r and cos phi < 0 only)
+  * \endcode
+  * For d < r only L+ has the sign of sin phi (the two roots have product -q < 0), so it is the
+  * height of every configuration; with d = 0, L = r tan(phi / 2). For d > r a vertex always has
+  * cos phi < 0 (its foot is outside the circle), both roots have the sign of sin phi and their
+  * product is d^2 - r^2: the vertex is on the near root when h^2 < d^2 - r^2 (isNearRoot()), and
+  * near_root selects that root for every angle of the same cap (cos phi < 0); on the small cap
+  * (cos phi >= 0) the root through 0 at phi = 0 is taken. A negative radicand (no height has this
+  * angle over this foot) gives the double root. |L| is capped at 1e6 r near phi = pi (a vertex at the antipode).
+  * Finite for any finite input; 0 when r == 0. */
+double lFunction(double r, double d, double phi, bool near_root = false);
+
+/** \brief True when height h over the circle (r, d) is the near root of lFunction() (d > r and
+  *  h^2 < d^2 - r^2); the root to evaluate the reference height of that vertex on. */
+inline bool
+isNearRoot(double r, double d, double h)
+{
+  return d > r && h * h < d * d - r * r;
+}
 
 /** \brief Rebuild a vertex from its neighbours and its shape code (eps, phi): sum eps_j P_j + L n. */
 Vec3 reconstructVertex(const Vec3& p1, const Vec3& p2, const Vec3& p3, const std::array<double, 3>& eps, double phi);
@@ -95,8 +112,9 @@ struct SimplexGeometry
   VertexGeometry at(std::size_t v) const;
 };
 
-/** \brief Compute the geometry of every live vertex (parallel over vertices, OpenMP). */
-void computeGeometry(const SimplexMesh& mesh, SimplexGeometry& geometry);
+/** \brief Compute the geometry of every live vertex (parallel over vertices, OpenMP, `threads`
+  *  threads, 0 = OpenMP's default). Derived data: recompute after any change of the mesh. */
+void computeGeometry(const SimplexMesh& mesh, SimplexGeometry& geometry, int threads = 0);
 
 /** \brief Geometry of vertex v of mesh (immediate). */
 VertexGeometry vertexGeometry(const SimplexMesh& mesh, VertexId v);

@@ -1,95 +1,174 @@
 /**
  * \file reconstruction.h
- * \brief The whole fit: initial mesh, coarse-to-fine schedule, convergence (PCL-free).
+ * \brief The whole fit, as the stages of Delingette (1994, §5), PCL-free.
  *
- * Schedule (Delingette 1994, §5): level 0 deforms a coarse initial mesh with a high rigidity and a
- * large attraction distance D, for a smooth, stable approach. Every following level refines the
- * mesh (uniform 1-to-4 through the dual triangulation), lowers the rigidity toward its minimum and
- * shrinks D toward its final value. A run ends when the mean displacement stays below
- * convergence x mean edge length, when the mean vertex-to-data distance has changed by less than
- * 0.2 % over 10 iterations (not before 8 adaptation cycles while metrics adapt), or at the
- * iteration cap.
+ * reconstructSurface() runs, in order:
+ *  0. **data preparation**: isolated points are set aside (outliers.h), the noise ratio chooses
+ *     how many nearest points the external force averages (noise.h), the points are indexed;
+ *  1. **approach** (stage 1): a coarse sphere (or the given initial mesh) deforms rigidly toward
+ *     the data with a large attraction distance D, for a smooth, stable approach;
+ *  2. **uniform levels** (stage 2): the mesh is refined 1-to-4 while four times its vertices stay
+ *     within half the vertex budget; at every level the rigidity falls toward its minimum and D
+ *     toward its final value, and the metric parameters adapt to the curvature (§4.1);
+ *  3. **adaptation and refinement** (§4.2): faces whose criterion exceeds a threshold are split,
+ *     the mesh deforms again, until no face exceeds it or the budget is reached;
+ *  4. **coarsening at the budget**: flat, well-fitted faces are merged to free vertices for the
+ *     faces that still fit badly, in cycles that stop when they no longer pay;
+ *  5. **clean-up**: self-intersections are smoothed away (untangle.h) and faces with no data near
+ *     them are opened (missing_data.h).
+ * Each stage has its own parameter struct below. A deformation run ends when the mean displacement
+ * stays below convergence x mean edge length, when the mean vertex-to-data distance has changed by
+ * less than 0.2 % over 10 iterations (not before 8 adaptation cycles while metrics adapt), or at
+ * the iteration cap.
  */
 #pragma once
 
+#include <pcl_simplex/core/bounds.h>
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/simplex_mesh.h>
 #include <pcl_simplex/core/untangle.h>
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace pcl_simplex {
 
-/** \brief Parameters of reconstructSurface(). Distances are fractions of the data's bounding-box diagonal. */
-struct ReconstructionParams
+/** \brief Stage 0: what is done to the points before the fit. */
+struct DataParams
 {
-  /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), >= 20. */
-  int initial_vertices = 500;
-  /** \brief Upper bound on the final vertex count, also never above the number of data points
-    *  (nor below the initial mesh): uniform levels while 4 V <= budget / 2 (budget when refine = 0),
-    *  then adaptive refinement up to the budget. */
-  int max_vertices = 20000;
-  /** \brief Iteration cap of each level, >= 1. */
-  int iterations = 200;
+  /** \brief Isolated points (8th nearest neighbour farther than outlier_factor x the median
+    *  8th-neighbour distance, outliers.h) are ignored; 0 keeps every point, else > 1. Not applied
+    *  when a fixed closest-point query is given (it indexes every point). */
+  double outlier_factor = 3.0;
+  /** \brief k of the external force's target (the mean of the k nearest points), 1 to 64; 1 is the
+    *  paper's closest point; 0 chooses it from the data's noise ratio (noise.h: 4 on clean scans,
+    *  up to 32 on noisy ones). A larger k averages more noise but biases the fit: the mean of k
+    *  points lies inside a curved surface, and on thin parts it mixes both sides. */
+  int neighbors = 0;
+};
+
+/** \brief The law of motion shared by every stage (deformation.h). */
+struct DynamicsParams
+{
   /** \brief Internal-force gain, (0, 1]. */
   double alpha = 0.3;
   /** \brief External-force gain, [0, 1]. */
   double beta = 0.6;
   /** \brief Damping gamma, [0.1, 1]. */
   double damping = 0.65;
-  /** \brief Rigidity (rings) of level 0; lowered to min_rigidity at the last level. */
-  int rigidity = 4;
-  /** \brief Rigidity of the last level, >= 1. */
-  int min_rigidity = 1;
-  /** \brief Final attraction distance D, as a fraction of the bounding-box diagonal, (0, 1]. */
-  double distance = 0.05;
-  /** \brief Attraction distance of level 0, as a fraction of the diagonal, >= distance. */
-  double initial_distance = 0.5;
-  /** \brief A level has converged when mean displacement < convergence x mean edge length. */
+  /** \brief Shape constraint of the internal force. */
+  ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
+  /** \brief Iteration cap of each deformation run, >= 1. */
+  int iterations = 200;
+  /** \brief A run has converged when mean displacement < convergence x mean edge length, (0, 1]. */
   double convergence = 2e-3;
   /** \brief Weight of the reverse (data-to-mesh) attraction, [0, 10]; 0 = the paper's force alone. */
   double data_attraction = 1.0;
-  /** \brief The data-to-mesh pull (data_attraction) acts only on levels whose mean edge length is
-    *  at most this multiple of the data's median point spacing; coarser levels use the paper's
-    *  vertex-to-data force alone (the last level always pulls). Pulled toward data in a gap narrower
-    *  than its faces (under the bunny's ears), a coarse mesh is pushed in from several sides and
-    *  crosses itself, and every finer level inherits the crossing. 0 = the pull acts on every level. */
+  /** \brief The data-to-mesh pull acts only on levels whose mean edge length is at most this
+    *  multiple of the data's median point spacing; coarser levels use the paper's vertex-to-data
+    *  force alone (the last level always pulls). Pulled toward data in a gap narrower than its
+    *  faces, a coarse mesh is pushed in from several sides and crosses itself, and every finer
+    *  level inherits the crossing. 0 = the pull acts on every level. */
   double attraction_max_edge = 5.0;
-  /** \brief Passes of untangle() after the fit when an IntersectionFinder is given, [0, 100]; 0 = off. */
-  int untangle_passes = 24;
-  /** \brief Metric-parameter adaptation gain gamma (paper §4.1: 0.03-0.25), applied in stage 2
-    *  every adapt_every iterations; 0 turns adaptation off. */
+};
+
+/** \brief Stage 1: the rigid approach from the initial mesh. */
+struct ApproachParams
+{
+  /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), 20 to max_vertices. */
+  int initial_vertices = 500;
+  /** \brief Rigidity (rings of the mean-curvature neighbourhood) of the approach, 1 to 64. */
+  int rigidity = 4;
+  /** \brief Attraction distance D of the approach, as a fraction of the bounding-box diagonal,
+    *  (0, 10], >= LevelParams::distance. */
+  double distance = 0.5;
+};
+
+/** \brief Stage 2: the uniform levels. */
+struct LevelParams
+{
+  /** \brief Rigidity of the last level, 1 to ApproachParams::rigidity. */
+  int min_rigidity = 1;
+  /** \brief Final attraction distance D, as a fraction of the bounding-box diagonal, (0, 1]. */
+  double distance = 0.05;
+};
+
+/** \brief Metric-parameter adaptation (§4.1), in stage 2 and after. */
+struct AdaptationParams
+{
+  /** \brief Adaptation gain gamma (paper: 0.03-0.25), [0, 0.5]; 0 turns adaptation off. */
   double gamma = 0.06;
-  /** \brief Iterations between two metric adaptations, >= 1. */
-  int adapt_every = 10;
-  /** \brief Refinement threshold as a fraction of the initial mean face area (paper §4.2); faces whose
-    *  criterion (area x curvature, distance and elongation terms) exceeds it are split after the
-    *  last uniform level, then the mesh deforms again, until no face exceeds it or max_vertices is
-    *  reached. 0 turns refinement off. */
-  double refine = 0.01;
-  /** \brief Largest number of refinement passes, >= 0 (coarsening cycles included). */
-  int refine_passes = 20;
-  /** \brief Coarsening at the vertex budget: when refinement reaches max_vertices, edges between
-    *  two faces whose criteria sum below coarsen x the refinement threshold (flat, well fitted)
-    *  are removed (coarsen() in adaptation.h, down to 80 % of max_vertices) and refinement goes on
-    *  where the fit is still poor. [0, 100]; 0 = off. */
-  double coarsen = 2.0;
-  /** \brief Largest number of coarsening cycles at the budget, [0, 1000]. Each costs a refinement
-    *  pass; cycles stop earlier once one lowers the total refinement criterion by less than 2 %
-    *  (bunny: about 5 cycles at 10,000 vertices, 1-2 at 20,000). */
-  int coarsen_cycles = 12;
-  /** \brief Iterations of deformation after each refinement pass, >= 1 (half of them after a coarsening cycle). */
-  int refine_iterations = 30;
+  /** \brief Iterations between two adaptations, >= 1 (paper: 10). */
+  int every = 10;
+};
+
+/** \brief Stage 3: adaptive refinement (§4.2). */
+struct RefinementParams
+{
+  /** \brief Threshold as a fraction of the initial mean face area, [0, 10]; faces whose criterion
+    *  (area x curvature, distance and elongation terms, adaptation.h) exceeds it are split after
+    *  the last uniform level. 0 turns refinement off (the whole budget then goes to uniform levels). */
+  double threshold = 0.01;
+  /** \brief Largest number of refinement passes, coarsening cycles included, [0, 1000]. */
+  int passes = 20;
+  /** \brief Iterations of deformation after each pass, >= 1 (half of them after a coarsening cycle). */
+  int iterations = 30;
+};
+
+/** \brief Stage 4: coarsening cycles at the vertex budget. */
+struct CoarseningParams
+{
+  /** \brief Edges between two faces whose criteria sum below threshold x the refinement threshold
+    *  (flat, well fitted) are removed (coarsen() of adaptation.h), [0, 100]; 0 = off. */
+  double threshold = 2.0;
+  /** \brief Largest number of cycles, [0, 1000]. Each costs a refinement pass. */
+  int cycles = 12;
+  /** \brief A cycle never takes the mesh below this fraction of the vertex budget, (0, 1]: the
+    *  rest of the budget is what the next refinement pass may redistribute. */
+  double floor = 0.8;
+  /** \brief Cycles go on while each lowers the total refinement criterion by at least this
+    *  fraction, [0, 1): below it, a cycle moves vertices without improving the fit. */
+  double min_gain = 0.02;
+};
+
+/** \brief Stage 5: clean-up. */
+struct CleanupParams
+{
+  /** \brief Passes of untangle() after the fit, [0, 100]; 0 = off. */
+  int untangle_passes = 24;
   /** \brief Open the mesh where the data is missing: faces with no data point within
-    *  open_missing x the median point spacing of their face point are left out of the output
-    *  (missing_data.h), in regions of at least 3 faces, or in smaller ones when a face point has
-    *  no data within 5/3 x that distance (a hole, not a sampling void). 0 keeps the surface closed. */
+    *  open_missing x the median point spacing of their face point are left out (missing_data.h),
+    *  [0, 1000]; 0 keeps the surface closed. */
   double open_missing = 3.0;
-  /** \brief Shape constraint of the internal force. */
-  ShapeConstraint constraint = ShapeConstraint::MeanCurvatureContinuity;
-  /** \brief OpenMP threads, 0 = default. */
+  /** \brief Connected regions of fewer faces stay closed (sampling voids), >= 1 ... */
+  int min_region = 3;
+  /** \brief ... unless a face point is void_ratio times farther from the data (a hole, not a
+    *  void), >= 1: in a Poisson sample of median spacing s, a given spot has no point within k s
+    *  with chance 2^(-k^2), so 5 spacings (5/3 of the default open_missing) is a hole with
+    *  certainty (2^-25) while 3 spacings happen once per 512 spots. */
+  double void_ratio = 5.0 / 3.0;
+};
+
+/** \brief Parameters of reconstructSurface(), one struct per stage. */
+struct ReconstructionParams
+{
+  /** \brief Upper bound on the vertex count of the result, 20 to 5e7: uniform levels while 4 V <=
+    *  max_vertices / 2 (max_vertices when refinement is off), then adaptive refinement up to it.
+    *  Also never above the number of data points: beyond that, vertices have no data of their own
+    *  and crumple between the samples. The initial mesh must not exceed it. */
+  int max_vertices = 20000;
+  DataParams data;
+  DynamicsParams dynamics;
+  ApproachParams approach;
+  LevelParams levels;
+  AdaptationParams adaptation;
+  RefinementParams refinement;
+  CoarseningParams coarsening;
+  CleanupParams cleanup;
+  /** \brief OpenMP threads of the fit, 0 = OpenMP's default, 1 to 1024 otherwise. Applied to the
+    *  fit's own parallel loops (the caller's OpenMP settings are left alone). */
   int threads = 0;
   /** \brief Throws InvalidInputError naming the first parameter out of range. */
   void validate() const;
@@ -98,10 +177,10 @@ struct ReconstructionParams
 /** \brief Progress of a fit, passed to the callback after every iteration. */
 struct ProgressInfo
 {
-  int iteration = 0;        ///< iterations done so far (all levels)
+  int iteration = 0;        ///< iterations done so far (all stages)
   int level = 0;            ///< refinement level
-  int levels = 1;           ///< number of levels of this run
-  int stage = 1;            ///< 1: rigid approach (level 0), 2: refinement levels
+  int levels = 1;           ///< number of uniform levels of this run
+  int stage = 1;            ///< 1 approach, 2 uniform levels, 3 refinement, 4 coarsening cycle
   std::size_t vertices = 0;
   double residual = 0;      ///< mean vertex-to-data distance
   double displacement = 0;  ///< mean displacement / mean edge length
@@ -109,53 +188,68 @@ struct ProgressInfo
 /** \brief Return false to cancel the fit (the current mesh is returned, cancelled = true). */
 using ProgressCallback = std::function<bool(const ProgressInfo&)>;
 
+/** \brief Builds the index of the (filtered) data points. */
+using ClosestPointQueryFactory = std::function<std::unique_ptr<ClosestPointQuery>(const std::vector<Vec3>&)>;
+
+/** \brief What reconstructSurface() is given besides the points and the parameters. */
+struct ReconstructionInputs
+{
+  /** \brief Closed initial mesh (default: a geodesic sphere enclosing the data). */
+  const SimplexMesh* initial = nullptr;
+  /** \brief Called after every iteration; returning false cancels. */
+  ProgressCallback progress;
+  /** \brief Index of the data after the isolated points are set aside (default: the core's
+    *  R-tree, makeRTreeClosestPoint()); the PCL adapter passes FLANN's kd-tree. */
+  ClosestPointQueryFactory make_query;
+  /** \brief A fixed index of all given points instead (e.g. the O(1) projection of a range image);
+    *  no point is set aside then. Not owned. */
+  const ClosestPointQuery* query = nullptr;
+  /** \brief Crossing-triangle search for the clean-up's untangle() (nullptr: no untangling). */
+  const IntersectionFinder* intersections = nullptr;
+};
+
 /** \brief Result of reconstructSurface(). */
 struct ReconstructionResult
 {
+  /** \brief The fitted mesh. Its face property "f:omitted" (uint8) flags the faces left out where
+    *  no data is near (CleanupParams::open_missing); pass it to toTriangleMesh() / toPolygonMesh(). */
   SimplexMesh mesh;
   int iterations = 0;
   int levels = 0;
   int refinement_passes = 0;     ///< adaptive refinement passes done
   std::size_t refined_faces = 0; ///< faces split by adaptive refinement
   std::size_t coarsened_vertices = 0; ///< vertices removed by coarsening at the budget
+  int coarsening_cycles = 0;     ///< coarsening cycles done
   bool cancelled = false;
   std::size_t vertex_budget = 0; ///< min(max_vertices, data points), at least the initial vertex count
-  double mean_distance = 0;  ///< mean vertex-to-closest-data distance (absolute units)
+  double mean_distance = 0;  ///< mean vertex-to-target distance at the last iteration (absolute units)
   double max_distance = 0;
   double point_spacing = 0;  ///< median nearest-neighbour distance of the data (absolute units)
-  /** \brief Per face id: 1 = left out of the output, no data near it (see open_missing); empty
-    *  when the surface is kept closed. Pass to toTriangleMesh() / toPolygonMesh(). */
-  std::vector<std::uint8_t> omitted_faces;
+  std::size_t removed_outliers = 0; ///< isolated points set aside (DataParams::outlier_factor)
+  double noise_ratio = 0;    ///< estimated when DataParams::neighbors is 0, else 0
+  int neighbors = 0;         ///< k of the target estimate used
   std::size_t num_omitted_faces = 0;
   UntangleReport untangled;  ///< self-intersections before and after untangle()
+  /** \brief The "f:omitted" property of mesh (an invalid handle when the surface is kept closed). */
+  FaceProperty<std::uint8_t> omittedFaces() const { return mesh.getFaceProperty<std::uint8_t>("f:omitted"); }
 };
-
-/** \brief Axis-aligned bounds of a point set. */
-struct Bounds
-{
-  Vec3 min{0, 0, 0}, max{0, 0, 0};
-  double diagonal() const { return norm(max - min); }
-  Vec3 center() const { return 0.5 * (min + max); }
-};
-/** \brief Bounds of points. \throw InvalidInputError when empty or not finite. */
-Bounds computeBounds(const std::vector<Vec3>& points);
 
 /** \brief Geodesic sphere enclosing points: centre of the bounding box, radius 1.05 x the largest
   * distance to it; vertex count 20 n^2 nearest to vertices. */
 SimplexMesh enclosingSphere(const std::vector<Vec3>& points, int vertices);
 
-/** \brief Fit a simplex mesh to points.
+/** \brief Vertex count of enclosingSphere(points, vertices): 20 n^2, n = round(sqrt(vertices / 20)) >= 1. */
+int sphereVertexCount(int vertices);
+
+/** \brief The index the fit builds by default: a Boost.Geometry R-tree (any k). */
+std::unique_ptr<ClosestPointQuery> makeRTreeClosestPoint(const std::vector<Vec3>& points);
+
+/** \brief Fit a simplex mesh to points (see the file documentation for the stages).
   * \param[in] points finite data points (>= 4, non-zero extent)
-  * \param[in] query closest-point search over the same points
-  * \param[in] params schedule and force parameters
-  * \param[in] initial optional closed initial mesh (default: enclosingSphere)
-  * \param[in] progress optional callback; returning false cancels
-  * \param[in] intersections optional crossing-triangle search; with it, the fit ends with
-  *            untangle() (ReconstructionParams::untangle_passes)
+  * \param[in] params one parameter struct per stage
+  * \param[in] inputs initial mesh, progress callback, index and crossing-triangle search
   * \throw InvalidInputError for bad data or parameters; NumericalError if the solver breaks down */
-ReconstructionResult reconstructSurface(const std::vector<Vec3>& points, const ClosestPointQuery& query,
-                                        const ReconstructionParams& params, const SimplexMesh* initial = nullptr,
-                                        const ProgressCallback& progress = {},
-                                        const IntersectionFinder* intersections = nullptr);
+ReconstructionResult reconstructSurface(const std::vector<Vec3>& points, const ReconstructionParams& params,
+                                        const ReconstructionInputs& inputs = {});
 
 } // namespace pcl_simplex

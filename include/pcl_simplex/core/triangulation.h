@@ -37,16 +37,17 @@ Vec3 facePoint(const SimplexMesh& mesh, FaceId f);
   * \param[in] mesh the simplex mesh
   * \param[in] mode FaceFan or Dual
   * \param[out] hole_vertices (Dual mode, optional) output vertices that stand for boundary faces
-  * \param[in] omit_faces (FaceFan mode, optional) per face id, nonzero = leave the face out like a hole
-  * \throw InvalidInputError when omit_faces is given in Dual mode or is shorter than faceCapacity() */
+  * \param[in] omit_faces (FaceFan mode, optional) a face property of mesh, nonzero = leave the face out
+  *            like a hole (e.g. ReconstructionResult::omittedFaces()); an invalid handle omits nothing
+  * \throw InvalidInputError when omit_faces is given in Dual mode */
 TriangleMesh toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode = TriangulationMode::FaceFan,
                             std::vector<std::uint32_t>* hole_vertices = nullptr,
-                            const std::vector<std::uint8_t>* omit_faces = nullptr);
+                            FaceProperty<std::uint8_t> omit_faces = {});
 
-/** \brief True when face f is drawn: a live surface face not flagged in omit_faces (may be null). */
-bool isOutputFace(const SimplexMesh& mesh, FaceId f, const std::vector<std::uint8_t>* omit_faces);
+/** \brief True when face f is drawn: a live surface face not flagged in omit_faces (may be invalid). */
+bool isOutputFace(const SimplexMesh& mesh, FaceId f, FaceProperty<std::uint8_t> omit_faces);
 
 /** \brief Per vertex id: 1 when the vertex belongs to at least one output face (isOutputFace()). */
-std::vector<std::uint8_t> outputVertices(const SimplexMesh& mesh, const std::vector<std::uint8_t>* omit_faces);
+std::vector<std::uint8_t> outputVertices(const SimplexMesh& mesh, FaceProperty<std::uint8_t> omit_faces);
 
 } // namespace pcl_simplex

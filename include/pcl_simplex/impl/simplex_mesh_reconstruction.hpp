@@ -1,8 +1,6 @@
 #pragma once
 
 #include <pcl_simplex/core/errors.h>
-#include <pcl_simplex/core/noise.h>
-#include <pcl_simplex/core/outliers.h>
 #include <pcl_simplex/flann_closest_point.h>
 #include <pcl_simplex/intersection_finder.h>
 #include <pcl_simplex/mesh_conversion.h>
@@ -40,16 +38,10 @@ SimplexMeshReconstruction<PointInT>::fit()
     PCL_ERROR("[pcl::%s::reconstruct] The input cloud is empty.\n", getClassName().c_str());
     return false;
   }
-  try {
-    params_.validate();
-  } catch (const std::exception& e) {
-    PCL_ERROR("[pcl::%s::reconstruct] Invalid parameter: %s\n", getClassName().c_str(), e.what());
-    return false;
-  }
-  // Finite points among the user's indices (all points when none were set).
+  // Finite points among the user's indices (initCompute() has set indices_, to all points when
+  // the user set none).
   pcl::IndicesPtr finite(new pcl::Indices);
   std::vector<pcl_simplex::Vec3> points;
-  // initCompute() has set indices_ (to all points when the user set none).
   const std::size_t n = indices_->size();
   finite->reserve(n);
   points.reserve(n);
@@ -69,65 +61,36 @@ SimplexMeshReconstruction<PointInT>::fit()
     return false;
   }
   try {
-    // Isolated points (a user's closest-point query indexes all finite points: keep them all then,
-    // so that both agree).
-    removed_outliers_ = 0;
-    used_neighbors_ = 0;
-    noise_ratio_ = 0.0;
-    if (outlier_factor_ != 0.0) {
-      pcl_simplex::checkIsolatedPointParameters(kOutlierNeighbors, outlier_factor_);
-      if (!query_) {
-        const std::vector<std::uint8_t> isolated =
-          pcl_simplex::findIsolatedPoints(points, kOutlierNeighbors, outlier_factor_);
-        std::size_t kept = 0;
-        for (std::size_t k = 0; k < points.size(); ++k)
-          if (!isolated[k]) {
-            points[kept] = points[k];
-            (*finite)[kept] = (*finite)[k];
-            ++kept;
-          }
-        removed_outliers_ = points.size() - kept;
-        points.resize(kept);
-        finite->resize(kept);
-        if (removed_outliers_ > 0)
-          PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(), removed_outliers_);
-      }
-    }
-    if (points.size() < 4)
-      throw pcl_simplex::InvalidInputError("only " + std::to_string(points.size()) +
-                                           " finite input points are left, at least 4 are needed");
-    // The user's search method if set (queried point by point); otherwise FLANN's kd-tree (the
-    // index pcl::KdTreeFLANN wraps), queried in batches, also for organized clouds.
-    std::unique_ptr<pcl_simplex::ClosestPointQuery> query;
+    // The core runs the whole algorithm (isolated points, noise, k, stages); the adapter only
+    // chooses the index: the user's closest-point query or search method if set (each indexes
+    // every finite point), else FLANN's kd-tree (the index pcl::KdTreeFLANN wraps), queried in
+    // batches, also for organized clouds.
+    pcl_simplex::ReconstructionInputs inputs;
+    inputs.initial = initial_.get();
+    std::unique_ptr<pcl_simplex::ClosestPointQuery> search_query;
     if (query_) {
       if (query_->size() != points.size())
         PCL_WARN("[pcl::%s::reconstruct] The closest-point query indexes %zu points, the input has %zu finite ones.\n",
                  getClassName().c_str(), query_->size(), points.size());
+      inputs.query = query_.get();
     }
     else if (tree_) {
       tree_->setInputCloud(input_, finite);
-      query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
+      search_query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
+      inputs.query = search_query.get();
     }
-    else {
-      if (neighbors_ < 0 || neighbors_ > 64)
-        throw pcl_simplex::InvalidInputError("neighbours = " + std::to_string(neighbors_) +
-                                             ", expected 0 (from the noise ratio) to 64");
-      int k = neighbors_;
-      if (k == 0) {
-        noise_ratio_ = pcl_simplex::estimateNoiseRatio(points);
-        k = pcl_simplex::neighborsForNoise(noise_ratio_);
-      }
-      auto flann = std::make_unique<pcl_simplex::FlannClosestPoint>(points);
-      flann->setNeighbors(k);
-      used_neighbors_ = k;
-      query = std::move(flann);
-    }
-    const pcl_simplex::ClosestPointQuery& active = query_ ? *query_ : *query;
-    pcl_simplex::ProgressCallback cb;
+    else
+      inputs.make_query = pcl_simplex::makeFlannClosestPoint;
     if (progress_)
-      cb = [this](const pcl_simplex::ProgressInfo& info) { return progress_(info.iteration, info.stage, info.residual); };
+      inputs.progress = [this](const pcl_simplex::ProgressInfo& info) {
+        return progress_(info.iteration, info.stage, info.residual);
+      };
     const std::unique_ptr<pcl_simplex::IntersectionFinder> finder = pcl_simplex::makeIntersectionFinder(params_.threads);
-    result_ = pcl_simplex::reconstructSurface(points, active, params_, initial_.get(), cb, finder.get());
+    inputs.intersections = finder.get();
+    result_ = pcl_simplex::reconstructSurface(points, params_, inputs);
+    if (result_.removed_outliers > 0)
+      PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(),
+                result_.removed_outliers);
   } catch (const std::exception& e) {
     PCL_ERROR("[pcl::%s::reconstruct] %s\n", getClassName().c_str(), e.what());
     result_ = {};
@@ -182,7 +145,7 @@ template <typename PointInT>
 void
 SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& output)
 {
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output, omittedFaces());
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output, getOmittedFaces());
 }
 
 template <typename PointInT>
@@ -191,7 +154,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<Point
                                                            std::vector<pcl::Vertices>& polygons)
 {
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, omittedFaces());
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, getOmittedFaces());
   pcl::PointCloud<pcl::PointXYZ> xyz;
   pcl::fromPCLPointCloud2(mesh.cloud, xyz);
   points.resize(xyz.size());

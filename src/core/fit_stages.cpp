@@ -1,0 +1,298 @@
+#include <pcl_simplex/core/adaptation.h>
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/missing_data.h>
+#include <pcl_simplex/core/noise.h>
+#include <pcl_simplex/core/outliers.h>
+#include <pcl_simplex/core/subdivision.h>
+
+#include "fit_stages.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace pcl_simplex {
+namespace detail {
+
+namespace {
+
+/** k of the isolated-point test: the distance to the 8th nearest neighbour. */
+constexpr int kOutlierNeighbors = 8;
+/** A run has converged when the mean vertex-to-data distance changed by less than this fraction
+  * over the last kResidualWindow steps... */
+constexpr double kResidualTolerance = 2e-3;
+constexpr int kResidualWindow = 10;
+/** ... or when the mean displacement stayed below the convergence threshold for this many steps. */
+constexpr int kCalmSteps = 5;
+/** Metric adaptation needs a few update cycles to move the vertices: no early stop before. */
+constexpr int kAdaptationCycles = 8;
+
+/** The mean edge length is above attraction_max_edge point spacings: too coarse for the pull. */
+bool
+coarseForThePull(const FitContext& fit)
+{
+  const double limit = fit.params.dynamics.attraction_max_edge;
+  return limit > 0.0 && fit.data.spacing > 0.0 && meanEdgeLength(fit.mesh) > limit * fit.data.spacing;
+}
+
+/** Refinement criterion of the current mesh, with each vertex's distance to its target. */
+std::vector<double>
+currentCriterion(const FitContext& fit, const DeformationParams& dp)
+{
+  SimplexGeometry geometry;
+  computeGeometry(fit.mesh, geometry, fit.params.threads);
+  const std::size_t capacity = fit.mesh.vertexCapacity();
+  std::vector<Vec3> target(capacity);
+  std::vector<std::uint8_t> found(capacity, 0);
+  nearestMeanBatch(*fit.data.query, fit.mesh.positions().data(), capacity, static_cast<std::size_t>(dp.neighbors),
+                   dp.cutoff * dp.distance, target.data(), found.data(), fit.params.threads);
+  std::vector<double> distance(capacity, -1.0);
+  for (VertexId v : fit.mesh.vertices())
+    if (found[v.idx()])
+      distance[v.idx()] = norm(target[v.idx()] - fit.mesh.position(v));
+  return refinementCriterion(fit.mesh, geometry, distance, dp.distance);
+}
+
+} // namespace
+
+FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionParams& p, const ProgressCallback& cb)
+: mesh(m), data(d), params(p), progress(cb)
+{
+  // The mesh never gets more vertices than the data has points.
+  budget = std::max(mesh.numVertices(), std::min(static_cast<std::size_t>(params.max_vertices), data.points.size()));
+  // Uniform 4x levels while they stay within half the budget: at least half of it goes to adaptive
+  // refinement, where the fit needs it. Without refinement the whole budget goes to uniform levels.
+  const std::size_t uniform_budget = budget / (params.refinement.threshold > 0.0 ? 2 : 1);
+  levels = 1;
+  for (std::size_t v = mesh.numVertices(); 4 * v <= uniform_budget; v *= 4)
+    ++levels;
+  if (!mesh.isClosed() && levels > 1)
+    throw InvalidInputError("the initial mesh is open; uniform refinement levels need a closed mesh (set max "
+                            "vertices below " + std::to_string(8 * mesh.numVertices()) +
+                            ", 8x its vertex count, or refine to 0 and below 4x)");
+  double area = 0.0;
+  for (FaceId f : mesh.faces())
+    if (!mesh.isBoundary(f))
+      area += faceArea(mesh, f);
+  initial_face_area = area / static_cast<double>(std::max<std::size_t>(1, mesh.numSurfaceFaces()));
+}
+
+FitData
+prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params, const ReconstructionInputs& inputs,
+            ReconstructionResult& result)
+{
+  FitData data;
+  if (inputs.query != nullptr) {
+    data.points = points;
+    data.query = inputs.query;
+  }
+  else {
+    if (params.data.outlier_factor > 0.0) {
+      const std::vector<std::uint8_t> isolated = findIsolatedPoints(points, kOutlierNeighbors, params.data.outlier_factor);
+      data.points.reserve(points.size());
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (!isolated[i])
+          data.points.push_back(points[i]);
+      result.removed_outliers = points.size() - data.points.size();
+      if (data.points.size() < 4)
+        throw InvalidInputError("only " + std::to_string(data.points.size()) +
+                                " points are left after setting isolated points aside, at least 4 are needed");
+    }
+    else
+      data.points = points;
+    data.owned = inputs.make_query ? inputs.make_query(data.points) : makeRTreeClosestPoint(data.points);
+    if (!data.owned)
+      throw InvalidInputError("the closest-point factory returned no index");
+    data.query = data.owned.get();
+  }
+  int k = params.data.neighbors;
+  if (k == 0) {
+    result.noise_ratio = estimateNoiseRatio(data.points);
+    k = neighborsForNoise(result.noise_ratio);
+  }
+  k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
+  data.neighbors = std::max(1, k);
+  result.neighbors = data.neighbors;
+  data.diagonal = computeBounds(data.points).diagonal();
+  if (!(data.diagonal > 0.0))
+    throw InvalidInputError("the data has zero extent (all points coincide)");
+  data.spacing = medianPointSpacing(data.points);
+  return data;
+}
+
+DeformationParams
+deformationParams(const FitContext& fit, const Run& run)
+{
+  const DynamicsParams& dyn = fit.params.dynamics;
+  DeformationParams dp;
+  dp.alpha = dyn.alpha;
+  dp.beta = dyn.beta;
+  dp.damping = dyn.damping;
+  dp.constraint = dyn.constraint;
+  // The last level always pulls: nothing finer inherits its folds, and untangle() removes them.
+  dp.data_attraction = (run.level + 1 < fit.levels && coarseForThePull(fit)) ? 0.0 : dyn.data_attraction;
+  dp.rigidity = run.rigidity;
+  dp.distance = run.distance;
+  dp.neighbors = fit.data.neighbors;
+  dp.threads = fit.params.threads;
+  return dp;
+}
+
+bool
+deform(FitContext& fit, const Run& run, int max_iterations)
+{
+  SolverState::of(fit.mesh).stop(); // a run starts at rest and keeps the adapted metrics
+  Deformer deformer(fit.mesh);
+  deformer.setParams(deformationParams(fit, run));
+  deformer.setData(fit.data.query);
+  deformer.setDataPoints(&fit.data.points);
+  const AdaptationParams& adapt = fit.params.adaptation;
+  const bool adapting = run.adaptive && adapt.gamma > 0.0;
+  const int min_iterations = adapting ? std::min(max_iterations, kAdaptationCycles * adapt.every) : 0;
+  int calm = 0;
+  double residuals[kResidualWindow] = {};
+  for (int it = 0; it < max_iterations; ++it) {
+    if (adapting && it > 0 && it % adapt.every == 0)
+      adaptReferenceMetrics(fit.mesh, deformer.geometry(), adapt.gamma);
+    const StepReport r = deformer.step();
+    ++fit.iterations;
+    fit.mean_distance = r.mean_data_distance;
+    fit.max_distance = r.max_data_distance;
+    const double rel = r.mean_edge_length > 0 ? r.mean_displacement / r.mean_edge_length : 0.0;
+    calm = rel < fit.params.dynamics.convergence ? calm + 1 : 0;
+    if (fit.progress) {
+      ProgressInfo info;
+      info.iteration = fit.iterations;
+      info.level = run.level;
+      info.levels = fit.levels;
+      info.stage = run.stage;
+      info.vertices = fit.mesh.numVertices();
+      info.residual = r.mean_data_distance;
+      info.displacement = rel;
+      if (!fit.progress(info)) {
+        fit.cancelled = true;
+        return false;
+      }
+    }
+    const double before = residuals[it % kResidualWindow];
+    residuals[it % kResidualWindow] = r.mean_data_distance;
+    if (it < min_iterations)
+      continue;
+    if (calm >= kCalmSteps && it >= 2 * kCalmSteps)
+      break;
+    if (it >= 2 * kResidualWindow && r.data_found > 0 &&
+        std::abs(r.mean_data_distance - before) <= kResidualTolerance * r.mean_data_distance)
+      break;
+  }
+  return true;
+}
+
+void
+approach(FitContext& fit)
+{
+  Run run;
+  run.level = 0;
+  run.stage = 1;
+  run.rigidity = fit.params.approach.rigidity;
+  run.distance = fit.data.diagonal * fit.params.approach.distance;
+  run.adaptive = false;
+  fit.last_run = run;
+  SolverState::of(fit.mesh);
+  deform(fit, run, fit.params.dynamics.iterations);
+}
+
+void
+uniformLevels(FitContext& fit)
+{
+  const ReconstructionParams& p = fit.params;
+  for (int level = 0; level < fit.levels && !fit.cancelled; ++level) {
+    if (level > 0) {
+      fit.mesh = subdivide(fit.mesh);
+      SolverState::of(fit.mesh).reset(); // new connectivity: default metrics
+    }
+    // Rigidity and D fall geometrically from the approach's values to the final ones.
+    const double t = static_cast<double>(level + 1) / fit.levels;
+    Run run;
+    run.level = level;
+    run.stage = 2;
+    run.rigidity = static_cast<int>(std::lround(p.approach.rigidity + t * (p.levels.min_rigidity - p.approach.rigidity)));
+    run.distance =
+      fit.data.diagonal * p.approach.distance * std::pow(p.levels.distance / p.approach.distance, t);
+    run.adaptive = true;
+    fit.last_run = run;
+    deform(fit, run, p.dynamics.iterations);
+  }
+}
+
+void
+adaptAndRefine(FitContext& fit, ReconstructionResult& result)
+{
+  const ReconstructionParams& p = fit.params;
+  if (!(p.refinement.threshold > 0.0) || fit.cancelled)
+    return;
+  Run run = fit.last_run;
+  run.stage = 3;
+  const double threshold = p.refinement.threshold * fit.initial_face_area;
+  const DeformationParams dp = deformationParams(fit, run);
+  int cycles_left = p.coarsening.threshold > 0.0 ? p.coarsening.cycles : 0;
+  double cycle_total = -1.0; // total criterion when the last coarsening cycle started (-1: none yet)
+  for (int pass = 0; pass < p.refinement.passes && !fit.cancelled; ++pass) {
+    // At the vertex budget: coarsen flat, well-fitted regions (while cycles are left) to free
+    // vertices for the faces that still fit badly, else stop.
+    const bool at_budget = fit.mesh.numVertices() + 2 > fit.budget;
+    if (at_budget && cycles_left-- <= 0)
+      break;
+    std::vector<double> criterion = currentCriterion(fit, dp);
+    if (at_budget) {
+      const double total = std::accumulate(criterion.begin(), criterion.end(), 0.0);
+      if (cycle_total >= 0.0 && total > (1.0 - p.coarsening.min_gain) * cycle_total)
+        break;
+      cycle_total = total;
+      const std::size_t before = fit.mesh.numVertices();
+      coarsen(fit.mesh, criterion, p.coarsening.threshold * threshold,
+              static_cast<std::size_t>(p.coarsening.floor * static_cast<double>(fit.budget)));
+      if (fit.mesh.numVertices() == before)
+        break;
+      result.coarsened_vertices += before - fit.mesh.numVertices();
+      ++result.coarsening_cycles;
+      criterion = currentCriterion(fit, dp);
+    }
+    const RefineResult rr = refine(fit.mesh, criterion, threshold, fit.budget);
+    if (rr.faces_split == 0)
+      break;
+    ++result.refinement_passes;
+    result.refined_faces += rr.faces_split;
+    // After a coarsening cycle half the iterations do: the mesh already matches the data nearly
+    // everywhere and only the redistributed vertices move.
+    run.stage = at_budget ? 4 : 3;
+    const int iterations = at_budget ? std::max(1, p.refinement.iterations / 2) : p.refinement.iterations;
+    deform(fit, run, iterations);
+  }
+}
+
+void
+cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result)
+{
+  if (fit.cancelled)
+    return;
+  const CleanupParams& c = fit.params.cleanup;
+  if (intersections != nullptr && c.untangle_passes > 0) {
+    UntangleParams up;
+    up.passes = c.untangle_passes;
+    result.untangled = untangle(fit.mesh, *intersections, up);
+  }
+  if (c.open_missing > 0.0 && fit.data.spacing > 0.0) {
+    const double max_distance = c.open_missing * fit.data.spacing;
+    const std::vector<std::uint8_t> away = facesAwayFromData(
+        fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), c.void_ratio * max_distance);
+    FaceProperty<std::uint8_t> omitted = fit.mesh.faceProperty<std::uint8_t>("f:omitted", 0);
+    for (FaceId f : fit.mesh.faces())
+      omitted[f] = away[f.idx()];
+    result.num_omitted_faces = static_cast<std::size_t>(std::count(away.begin(), away.end(), 1));
+  }
+}
+
+} // namespace detail
+} // namespace pcl_simplex

@@ -1,0 +1,70 @@
+// Internal to the core: the stages of reconstructSurface() (reconstruction.h), each a function
+// over one FitContext. Not installed.
+#pragma once
+
+#include <pcl_simplex/core/reconstruction.h>
+
+#include <memory>
+#include <vector>
+
+namespace pcl_simplex {
+namespace detail {
+
+/** Stage 0's output: the points the fit uses, their index and what was learnt about them. */
+struct FitData
+{
+  std::vector<Vec3> points;                    ///< the data without the isolated points
+  std::unique_ptr<ClosestPointQuery> owned;    ///< the index built here (when no fixed one is given)
+  const ClosestPointQuery* query = nullptr;    ///< the index in use
+  double diagonal = 0.0;                       ///< bounding-box diagonal of points
+  double spacing = 0.0;                        ///< median nearest-neighbour distance
+  int neighbors = 1;                           ///< k of the target estimate
+};
+
+/** One deformation run: its level, stage and the parameters that change along the schedule. */
+struct Run
+{
+  int level = 0;
+  int stage = 1;
+  int rigidity = 1;
+  double distance = 0.0; ///< absolute D
+  bool adaptive = false; ///< metric parameters adapt during the run
+};
+
+/** What every stage reads and updates. */
+struct FitContext
+{
+  FitContext(SimplexMesh& mesh, const FitData& data, const ReconstructionParams& params,
+             const ProgressCallback& progress);
+  SimplexMesh& mesh;
+  const FitData& data;
+  const ReconstructionParams& params;
+  const ProgressCallback& progress;
+  int levels = 1;                 ///< uniform levels (level 0 is the initial mesh)
+  std::size_t budget = 0;         ///< vertex budget
+  double initial_face_area = 0.0; ///< mean surface-face area of the initial mesh: the refinement unit
+  Run last_run;                   ///< the schedule's last level, which refinement continues
+  int iterations = 0;
+  bool cancelled = false;
+  double mean_distance = 0.0, max_distance = 0.0;
+};
+
+/** Stage 0: set isolated points aside, choose k from the noise, index the points. */
+FitData prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
+                    const ReconstructionInputs& inputs, ReconstructionResult& result);
+/** Stage 1: the rigid approach (level 0, large D, no adaptation). */
+void approach(FitContext& fit);
+/** Stage 2: uniform 1-to-4 levels, rigidity and D falling, metrics adapting. */
+void uniformLevels(FitContext& fit);
+/** Stages 3 and 4: adaptive refinement, then coarsening cycles at the budget. */
+void adaptAndRefine(FitContext& fit, ReconstructionResult& result);
+/** Stage 5: untangle (when a finder is given), then open the faces far from the data. */
+void cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
+
+/** The deformation parameters of a run. */
+DeformationParams deformationParams(const FitContext& fit, const Run& run);
+/** Deform for at most max_iterations; false when the callback cancelled. */
+bool deform(FitContext& fit, const Run& run, int max_iterations);
+
+} // namespace detail
+} // namespace pcl_simplex
