@@ -2,6 +2,7 @@ add_library(pcl_simplex_core
   simplex_mesh.cpp
   validation.cpp
   triangle_mesh.cpp
+  bounds.cpp
   builders.cpp
   triangulation.cpp
   geometry.cpp

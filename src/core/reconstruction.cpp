@@ -101,21 +101,6 @@ ReconstructionParams::validate() const
   d.validate();
 }
 
-Bounds
-computeBounds(const std::vector<Vec3>& points)
-{
-  if (points.empty())
-    throw InvalidInputError("no data points");
-  Bounds b{points[0], points[0]};
-  for (const Vec3& p : points) {
-    if (!isFinite(p))
-      throw InvalidInputError("data point is not finite");
-    b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
-    b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
-  }
-  return b;
-}
-
 SimplexMesh
 enclosingSphere(const std::vector<Vec3>& points, int vertices)
 {

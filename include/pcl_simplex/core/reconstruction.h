@@ -12,6 +12,7 @@
  */
 #pragma once
 
+#include <pcl_simplex/core/bounds.h>
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/simplex_mesh.h>
@@ -129,16 +130,6 @@ struct ReconstructionResult
   std::size_t num_omitted_faces = 0;
   UntangleReport untangled;  ///< self-intersections before and after untangle()
 };
-
-/** \brief Axis-aligned bounds of a point set. */
-struct Bounds
-{
-  Vec3 min{0, 0, 0}, max{0, 0, 0};
-  double diagonal() const { return norm(max - min); }
-  Vec3 center() const { return 0.5 * (min + max); }
-};
-/** \brief Bounds of points. \throw InvalidInputError when empty or not finite. */
-Bounds computeBounds(const std::vector<Vec3>& points);
 
 /** \brief Geodesic sphere enclosing points: centre of the bounding box, radius 1.05 x the largest
   * distance to it; vertex count 20 n^2 nearest to vertices. */

@@ -26,6 +26,9 @@ constexpr double kPi = 3.14159265358979323846;
 struct Vec3
 {
   double x, y, z;
+  /** \brief Coordinate k (0: x, 1: y, 2: z), for loops over the axes. */
+  constexpr double& operator[](int k) { return k == 0 ? x : (k == 1 ? y : z); }
+  constexpr const double& operator[](int k) const { return k == 0 ? x : (k == 1 ? y : z); }
 };
 
 inline constexpr Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
@@ -47,6 +50,16 @@ inline constexpr Vec3 cross(const Vec3& a, const Vec3& b)
 }
 inline constexpr double squaredNorm(const Vec3& a) { return dot(a, a); }
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline constexpr double squaredDistance(const Vec3& a, const Vec3& b) { return squaredNorm(a - b); }
+/** \brief Component-wise minimum and maximum (std::min / std::max on each coordinate). */
+inline constexpr Vec3 cwiseMin(const Vec3& a, const Vec3& b)
+{
+  return {b.x < a.x ? b.x : a.x, b.y < a.y ? b.y : a.y, b.z < a.z ? b.z : a.z};
+}
+inline constexpr Vec3 cwiseMax(const Vec3& a, const Vec3& b)
+{
+  return {a.x < b.x ? b.x : a.x, a.y < b.y ? b.y : a.y, a.z < b.z ? b.z : a.z};
+}
 inline bool isFinite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 /** \brief a / |a|, or the zero vector when |a| == 0. */
 inline Vec3 normalized(const Vec3& a)
