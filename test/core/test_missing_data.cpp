@@ -91,7 +91,7 @@ TEST(MissingData, LeavingOutFacesGivesAManifoldWithOneBoundaryLoop)
   const BruteForceClosestPoint query(sphereCap(R, 2.0, 60, 120));
   const std::vector<std::uint8_t> away = facesAwayFromData(m, query, 0.2);
   const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, &away);
-  const TriangleMeshCheck c = checkTriangleMesh(t);
+  const TriangleMeshTopology c = checkTriangleMesh(t);
   EXPECT_GT(c.boundary_edges, 0u);
   EXPECT_EQ(c.non_manifold_edges, 0u);
   EXPECT_EQ(c.non_manifold_vertices, 0u);

@@ -5,6 +5,7 @@
 #include <pcl_simplex/core/triangulation.h>
 
 #include <algorithm>
+#include <utility>
 
 using namespace pcl_simplex;
 
@@ -28,7 +29,7 @@ TEST(Triangulation, FaceFanOfClosedMeshIsClosedManifold)
     const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan);
     EXPECT_EQ(t.points.size(), m.numVertices() + m.numFaces());
     EXPECT_EQ(t.triangles.size(), 2 * m.numEdges());
-    const TriangleMeshCheck c = checkTriangleMesh(t);
+    const TriangleMeshTopology c = checkTriangleMesh(t);
     EXPECT_TRUE(c.isClosedManifold()) << "boundary " << c.boundary_edges << " non-manifold " << c.non_manifold_edges
                                       << " inconsistent " << c.inconsistent_edges;
     EXPECT_GT(signedVolume(t), 0.0);
@@ -58,10 +59,30 @@ TEST(Triangulation, OpenMeshLeavesItsHolesOpen)
   for (FaceId f : m.faces())
     if (m.isBoundary(f))
       hole_edges += static_cast<std::size_t>(m.faceDegree(f));
-  const TriangleMeshCheck c = checkTriangleMesh(t);
+  const TriangleMeshTopology c = checkTriangleMesh(t);
   EXPECT_EQ(c.boundary_edges, hole_edges);
   EXPECT_EQ(c.non_manifold_edges, 0u);
   EXPECT_EQ(c.inconsistent_edges, 0u);
+}
+
+TEST(Triangulation, FaceFanTopologyMatchesTheSimplexMesh)
+{
+  // Closed meshes: one component, watertight, the genus of the simplex mesh.
+  for (const auto& [m, genus] : {std::make_pair(geodesicSphere(4, 2.0), 0L), std::make_pair(torus(3.0, 1.0, 20, 10), 1L)}) {
+    const TriangleMeshTopology c = checkTriangleMesh(toTriangleMesh(m, TriangulationMode::FaceFan));
+    EXPECT_EQ(c.components, 1u);
+    EXPECT_TRUE(c.watertight);
+    EXPECT_EQ(c.euler_characteristic, 2 - 2 * genus);
+    EXPECT_EQ(c.genus, genus); // defined only for manifold, orientable meshes
+  }
+  // An open cylinder: one boundary loop per hole, chi = 0, genus 0.
+  const SimplexMesh m = cylinder(1.0, 2.0, 12, 5);
+  const TriangleMeshTopology c = checkTriangleMesh(toTriangleMesh(m, TriangulationMode::FaceFan));
+  EXPECT_EQ(c.boundary_loops, m.numBoundaryFaces());
+  EXPECT_EQ(c.euler_characteristic, 0);
+  EXPECT_EQ(c.genus, 0);
+  EXPECT_FALSE(c.watertight);
+  EXPECT_TRUE(c.manifold);
 }
 
 TEST(Triangulation, DualRoundTripKeepsCountsAndNeighbourCycles)

@@ -91,7 +91,7 @@ TEST(SimplexMeshReconstruction, OpensTheSurfaceWhereDataIsMissing)
   s.reconstruct(open_mesh);
   ASSERT_FALSE(open_mesh.polygons.empty());
   EXPECT_GT(s.getResult().num_omitted_faces, 0u);
-  const pcl_simplex::TriangleMeshCheck open_check = pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(open_mesh));
+  const pcl_simplex::TriangleMeshTopology open_check = pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(open_mesh));
   EXPECT_GT(open_check.boundary_edges, 0u);
   EXPECT_EQ(open_check.non_manifold_edges, 0u);
   EXPECT_EQ(open_check.non_manifold_vertices, 0u);
