@@ -56,8 +56,7 @@ if(PCL_SIMPLEX_WITH_PCL)
   # Only common/kdtree/search are exported to consumers (no VTK for them); surface/io are
   # needed by the adapter header (SurfaceReconstruction) and the tools.
   find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search surface io features filters)
-  # Mesh evaluation (PCL-free metrics, their PCL readers and tool); the adapter uses its
-  # self-intersection search to untangle fits.
+  # Mesh evaluation (PCL-free metrics on the core's types, their PCL readers and tool).
   include(cmake/targets_eval.cmake)
   add_subdirectory(src/pcl)
   # Optional component fragments (each owns its own sources and tests).

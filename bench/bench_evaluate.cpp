@@ -1,5 +1,5 @@
 // Google Benchmark of the evaluation metrics on two ~100k-triangle meshes, 200k samples per side.
-#include <pcl_simplex/eval/bvh.h>
+#include <pcl_simplex/core/bvh.h>
 #include <pcl_simplex/eval/evaluate.h>
 #include <pcl_simplex/eval/sampling.h>
 
@@ -8,22 +8,23 @@
 #include <benchmark/benchmark.h>
 
 namespace eval = pcl_simplex::eval;
+using pcl_simplex::TriangleMesh;
 
 namespace {
 
 // 224 x 224 x 2 = 100,352 triangles each; different tessellations and a bumpy surface, so the
 // closest faces are not trivially corresponding ones.
-const eval::Mesh&
+const TriangleMesh&
 reconstruction()
 {
-  static const eval::Mesh m = eval::test::bumpyTorus(1.0, 0.35, 224, 224, 0.03, 7, 5);
+  static const TriangleMesh m = pcl_simplex::test::bumpyTorus(1.0, 0.35, 224, 224, 0.03, 7, 5);
   return m;
 }
 
-const eval::Mesh&
+const TriangleMesh&
 reference()
 {
-  static const eval::Mesh m = eval::test::bumpyTorus(1.0, 0.35, 256, 196, 0.0, 0, 0);
+  static const TriangleMesh m = pcl_simplex::test::bumpyTorus(1.0, 0.35, 256, 196, 0.0, 0, 0);
   return m;
 }
 
@@ -77,7 +78,7 @@ void
 BM_BuildBvh(benchmark::State& state)
 {
   for (auto _ : state) {
-    eval::TriangleBvh bvh;
+    pcl_simplex::TriangleBvh bvh;
     bvh.build(reference());
     benchmark::DoNotOptimize(bvh.size());
   }

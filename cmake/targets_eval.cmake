@@ -1,18 +1,14 @@
 # Mesh evaluation: library pcl_simplex_eval (PCL-free metrics), pcl_simplex_eval_io (PCL readers),
 # tool pcl_simplex_evaluate, tests (eval.*) and benchmark pcl_simplex_bench_evaluate.
-# Included from the top-level CMakeLists.txt after find_package(PCL ...). Paths are relative to
-# this file, so the fragment also works when included from a scratch project.
+# Included from the top-level CMakeLists.txt after find_package(PCL ...) and after the core
+# (target pcl_simplex_core, whose types, BVH and self-intersection search the metrics use). Paths
+# are relative to this file.
 get_filename_component(_eval_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
 
 # ---- PCL-free metrics -------------------------------------------------------------------------
 add_library(pcl_simplex_eval
-  ${_eval_root}/src/eval/mesh.cpp
-  ${_eval_root}/src/eval/point_triangle.cpp
-  ${_eval_root}/src/eval/bvh.cpp
   ${_eval_root}/src/eval/sampling.cpp
   ${_eval_root}/src/eval/metrics.cpp
-  ${_eval_root}/src/eval/triangle_triangle.cpp
-  ${_eval_root}/src/eval/self_intersection.cpp
   ${_eval_root}/src/eval/topology.cpp
   ${_eval_root}/src/eval/evaluate.cpp
   ${_eval_root}/src/eval/report.cpp
@@ -23,12 +19,13 @@ target_include_directories(pcl_simplex_eval PUBLIC
   $<BUILD_INTERFACE:${_eval_root}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_features(pcl_simplex_eval PUBLIC cxx_std_17)
+target_link_libraries(pcl_simplex_eval PUBLIC pcl_simplex_core)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_simplex_eval PRIVATE OpenMP::OpenMP_CXX)
 endif()
 pcl_simplex_set_warnings(pcl_simplex_eval)
 
-# ---- PCL readers (PolygonMesh / PCLPointCloud2 -> eval::Mesh / points) --------------------------
+# ---- PCL readers (PolygonMesh / PCLPointCloud2 -> TriangleMesh / points) ------------------------
 add_library(pcl_simplex_eval_io ${_eval_root}/src/eval/mesh_loading.cpp)
 add_library(pcl_simplex::eval_io ALIAS pcl_simplex_eval_io)
 set_target_properties(pcl_simplex_eval_io PROPERTIES EXPORT_NAME eval_io)
@@ -52,24 +49,22 @@ endif()
 
 # ---- Tests ------------------------------------------------------------------------------------
 if(PCL_SIMPLEX_BUILD_TESTS)
-  # PCL-free unit tests: geometry, BVH, sampling, metrics, topology, self-intersections.
+  # PCL-free unit tests: sampling, metrics, topology report (the BVH, point-triangle distance and
+  # self-intersection search are tested with the core, test/core).
   add_executable(pcl_simplex_eval_tests
-    ${_eval_root}/test/eval/test_meshes.cpp
-    ${_eval_root}/test/eval/point_triangle_test.cpp
-    ${_eval_root}/test/eval/bvh_test.cpp
+    ${_eval_root}/test/core/test_meshes.cpp
     ${_eval_root}/test/eval/metrics_test.cpp
     ${_eval_root}/test/eval/topology_test.cpp
-    ${_eval_root}/test/eval/self_intersection_test.cpp
   )
-  target_include_directories(pcl_simplex_eval_tests PRIVATE ${_eval_root}/test/eval)
+  target_include_directories(pcl_simplex_eval_tests PRIVATE ${_eval_root}/test/core)
   target_link_libraries(pcl_simplex_eval_tests PRIVATE pcl_simplex_eval GTest::gtest_main)
   pcl_simplex_set_warnings(pcl_simplex_eval_tests)
   gtest_discover_tests(pcl_simplex_eval_tests TEST_PREFIX "eval." DISCOVERY_TIMEOUT 120)
 
   # Loading through PCL, and the bunny cross-check on the shared data (skipped when absent).
-  add_executable(pcl_simplex_eval_io_tests ${_eval_root}/test/eval/test_meshes.cpp
+  add_executable(pcl_simplex_eval_io_tests ${_eval_root}/test/core/test_meshes.cpp
                                          ${_eval_root}/test/eval/mesh_loading_test.cpp)
-  target_include_directories(pcl_simplex_eval_io_tests PRIVATE ${_eval_root}/test/eval)
+  target_include_directories(pcl_simplex_eval_io_tests PRIVATE ${_eval_root}/test/core)
   target_compile_definitions(pcl_simplex_eval_io_tests PRIVATE
     PCL_SIMPLEX_SHARED_DATA_DIR="${PCL_SIMPLEX_SHARED_DATA_DIR}")
   target_link_libraries(pcl_simplex_eval_io_tests PRIVATE pcl_simplex_eval_io pcl_simplex_eval
@@ -102,8 +97,8 @@ endif()
 if(PCL_SIMPLEX_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(pcl_simplex_bench_evaluate ${_eval_root}/bench/bench_evaluate.cpp
-                                            ${_eval_root}/test/eval/test_meshes.cpp)
-  target_include_directories(pcl_simplex_bench_evaluate PRIVATE ${_eval_root}/test/eval)
+                                            ${_eval_root}/test/core/test_meshes.cpp)
+  target_include_directories(pcl_simplex_bench_evaluate PRIVATE ${_eval_root}/test/core)
   target_link_libraries(pcl_simplex_bench_evaluate PRIVATE pcl_simplex_eval benchmark::benchmark)
   pcl_simplex_set_warnings(pcl_simplex_bench_evaluate)
 endif()

@@ -591,7 +591,7 @@ namespace rd = pcl_simplex::tools::render;
 
 /** Bounding box of the finite points, VTK order (xmin, xmax, ymin, ymax, zmin, zmax); false if none. */
 bool
-boxOf(const std::vector<ev::Point3>& points, std::array<double, 6>& box)
+boxOf(const std::vector<pcl_simplex::Vec3>& points, std::array<double, 6>& box)
 {
   bool any = false;
   for (const auto& p : points) {
@@ -905,7 +905,7 @@ main(int argc, char** argv)
   print_info("  %u points, %s\n", s.blob.width * s.blob.height,
              s.has_normals ? "with normals" : "no normals (peers estimate them)");
 
-  ev::Mesh reference;
+  pcl_simplex::TriangleMesh reference;
   const bool with_reference = !reference_path.empty();
   if (with_reference) {
     std::string error;
@@ -914,7 +914,7 @@ main(int argc, char** argv)
       return 1;
     }
   }
-  std::vector<ev::Point3> input_points;
+  std::vector<pcl_simplex::Vec3> input_points;
   if (!with_reference) {
     std::string error;
     if (!ev::pointsFromCloud(s.blob, input_points, &error)) {
@@ -974,7 +974,7 @@ main(int argc, char** argv)
     if (!r.ok)
       continue;
     const std::string mesh_path = out_dir + "/" + r.method + ".ply";
-    ev::Mesh mesh;
+    pcl_simplex::TriangleMesh mesh;
     std::string error;
     if (!ev::loadMesh(mesh_path, mesh, &error)) {
       r.ok = false;

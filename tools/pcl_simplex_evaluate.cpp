@@ -93,7 +93,7 @@ parseReal(const std::string& text, double& value)
 }
 
 bool
-loadMesh(FILE* log, const std::string& path, eval::Mesh& mesh, bool weld)
+loadMesh(FILE* log, const std::string& path, pcl_simplex::TriangleMesh& mesh, bool weld)
 {
   pcl::console::TicToc tt;
   tt.tic();
@@ -219,7 +219,7 @@ main(int argc, char** argv)
   topology_options.self_intersection_tolerance = tolerance;
   topology_options.threads = options.threads;
 
-  eval::Mesh reconstruction;
+  pcl_simplex::TriangleMesh reconstruction;
   if (!loadMesh(log, files[0], reconstruction, weld))
     return -1;
 
@@ -230,7 +230,7 @@ main(int argc, char** argv)
     tt.tic();
     print_highlight(log, "Loading ");
     print_value(log, "%s ", cloud_path.c_str());
-    std::vector<eval::Point3> cloud;
+    std::vector<pcl_simplex::Vec3> cloud;
     std::string error;
     if (!eval::loadPoints(cloud_path, cloud, &error)) {
       print_info(log, "\n");
@@ -263,7 +263,7 @@ main(int argc, char** argv)
     table += eval::formatTable(distance);
   }
   else {
-    eval::Mesh reference;
+    pcl_simplex::TriangleMesh reference;
     if (!loadMesh(log, files[1], reference, weld))
       return -1;
     tt.tic();

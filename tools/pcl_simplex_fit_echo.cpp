@@ -42,14 +42,7 @@ fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_si
   const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, query, params);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const pcl_simplex::TriangleMesh t = pcl_simplex::toTriangleMesh(r.mesh);
-  pcl_simplex::eval::Mesh m;
-  for (const auto& p : t.points)
-    m.points.push_back({p.x, p.y, p.z});
-  m.triangles = t.triangles;
-  std::vector<pcl_simplex::eval::Point3> cloud;
-  for (const auto& p : points)
-    cloud.push_back({p.x, p.y, p.z});
-  const pcl_simplex::eval::CloudDistance d = pcl_simplex::eval::cloudToMeshDistance(cloud, m);
+  const pcl_simplex::eval::CloudDistance d = pcl_simplex::eval::cloudToMeshDistance(points, t);
   if (!out.empty()) {
     pcl::PolygonMesh pm;
     pcl_simplex::toPolygonMesh(r.mesh, false, pm);

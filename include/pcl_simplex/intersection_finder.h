@@ -4,15 +4,19 @@
  */
 #pragma once
 
-#include <pcl_simplex/core/untangle.h>
+#include <pcl_simplex/core/bvh_intersection_finder.h>
 
 #include <memory>
 
 namespace pcl_simplex {
 
-/** \brief IntersectionFinder over a bounding-volume hierarchy of the triangles (the evaluation
-  *  library's exact triangle-triangle test, eval::countSelfIntersections).
+/** \brief The core's BvhIntersectionFinder (core/bvh_intersection_finder.h) behind the
+  *  IntersectionFinder interface.
   * \param[in] threads OpenMP threads, 0 = default */
-std::unique_ptr<IntersectionFinder> makeIntersectionFinder(int threads = 0);
+inline std::unique_ptr<IntersectionFinder>
+makeIntersectionFinder(int threads = 0)
+{
+  return std::make_unique<BvhIntersectionFinder>(threads);
+}
 
 } // namespace pcl_simplex

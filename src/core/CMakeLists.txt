@@ -15,6 +15,11 @@ add_library(pcl_simplex_core
   outliers.cpp
   noise.cpp
   untangle.cpp
+  point_triangle.cpp
+  triangle_triangle.cpp
+  bvh.cpp
+  self_intersection.cpp
+  bvh_intersection_finder.cpp
   topology_operators.cpp
   adaptation.cpp
 )

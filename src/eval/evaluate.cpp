@@ -4,7 +4,7 @@ namespace pcl_simplex {
 namespace eval {
 
 EvaluationReport
-evaluateReconstruction(const Mesh& reconstruction, const Mesh& reference,
+evaluateReconstruction(const TriangleMesh& reconstruction, const TriangleMesh& reference,
                        const EvaluationOptions& options, const TopologyOptions& topology_options,
                        bool with_topology)
 {

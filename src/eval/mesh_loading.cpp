@@ -123,7 +123,7 @@ readNumber(const std::uint8_t* p, std::uint8_t type)
 } // namespace
 
 bool
-pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Point3>& points, std::string* error)
+pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Vec3>& points, std::string* error)
 {
   const pcl::PCLPointField* fields[3] = {nullptr, nullptr, nullptr};
   const char* names[3] = {"x", "y", "z"};
@@ -158,11 +158,11 @@ pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Point3>& points, s
 }
 
 bool
-fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, Mesh& mesh, MeshLoadInfo* info,
+fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh, MeshLoadInfo* info,
                 std::string* error)
 {
   MeshLoadInfo local;
-  mesh = Mesh();
+  mesh = TriangleMesh();
   if (!pointsFromCloud(polygon_mesh.cloud, mesh.points, error))
     return false;
   const std::size_t n = mesh.points.size();
@@ -189,7 +189,8 @@ fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, Mesh& mesh, MeshLoadInfo* 
 }
 
 bool
-loadMesh(const std::string& path, Mesh& mesh, std::string* error, bool weld, MeshLoadInfo* info)
+loadMesh(const std::string& path, TriangleMesh& mesh, std::string* error, bool weld,
+         MeshLoadInfo* info)
 {
   if (!readable(path)) {
     setError(error, "cannot open '" + path + "'");
@@ -247,7 +248,7 @@ loadMesh(const std::string& path, Mesh& mesh, std::string* error, bool weld, Mes
 }
 
 bool
-loadPoints(const std::string& path, std::vector<Point3>& points, std::string* error)
+loadPoints(const std::string& path, std::vector<Vec3>& points, std::string* error)
 {
   if (!readable(path)) {
     setError(error, "cannot open '" + path + "'");

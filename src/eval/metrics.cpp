@@ -1,9 +1,8 @@
-#include <pcl_simplex/eval/bvh.h>
+#include <pcl_simplex/core/bvh.h>
 #include <pcl_simplex/eval/metrics.h>
 #include <pcl_simplex/eval/sampling.h>
 
-#include "parallel.h"
-#include "vec_math.h"
+#include "../core/parallel.h"
 
 #include <algorithm>
 #include <chrono>
@@ -24,29 +23,9 @@ secondsSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/** Triangles with a usable normal: twice-area > 1e-12 x the largest. */
-std::vector<std::uint32_t>
-nonDegenerateTriangles(const Mesh& mesh)
-{
-  std::vector<double> areas(mesh.triangles.size());
-  double largest = 0.0;
-  for (std::size_t t = 0; t < areas.size(); ++t) {
-    areas[t] = doubleArea(mesh, t);
-    if (std::isfinite(areas[t]))
-      largest = std::max(largest, areas[t]);
-  }
-  std::vector<std::uint32_t> ids;
-  ids.reserve(areas.size());
-  const double threshold = 1e-12 * largest;
-  for (std::size_t t = 0; t < areas.size(); ++t)
-    if (areas[t] > threshold)
-      ids.push_back(static_cast<std::uint32_t>(t));
-  return ids;
-}
-
 /** Distances (absolute) and closest triangles of queries against bvh. */
 void
-queryAll(const TriangleBvh& bvh, const std::vector<Point3>& queries, std::vector<double>& distances,
+queryAll(const TriangleBvh& bvh, const std::vector<Vec3>& queries, std::vector<double>& distances,
          std::vector<std::uint32_t>* closest, int threads)
 {
   const std::size_t n = queries.size();
@@ -71,7 +50,7 @@ queryAll(const TriangleBvh& bvh, const std::vector<Point3>& queries, std::vector
 }
 
 std::string
-checkMesh(const Mesh& mesh, const char* name)
+checkMesh(const TriangleMesh& mesh, const char* name)
 {
   if (mesh.triangles.empty())
     return std::string(name) + " has no triangles";
@@ -90,8 +69,8 @@ struct OneSided
 };
 
 OneSided
-oneSided(const Mesh& from, const Mesh& to, const TriangleBvh& to_index, std::size_t count,
-         std::uint64_t seed, double inv_diag, int threads)
+oneSided(const TriangleMesh& from, const TriangleMesh& to, const TriangleBvh& to_index,
+         std::size_t count, std::uint64_t seed, double inv_diag, int threads)
 {
   OneSided out;
   const SurfaceSamples samples = sampleSurface(from, count, seed, threads);
@@ -103,9 +82,9 @@ oneSided(const Mesh& from, const Mesh& to, const TriangleBvh& to_index, std::siz
     num_threads(detail::threadCount(threads)) if (n > 20000)
   for (std::int64_t i = 0; i < n; ++i) {
     out.distances[i] *= inv_diag;
-    const Point3 a = faceNormal(from, samples.triangles[i]);
-    const Point3 b = faceNormal(to, closest[i]);
-    normal_sum += std::abs(detail::dot(a, b));
+    const Vec3 a = faceNormal(from, samples.triangles[i]);
+    const Vec3 b = faceNormal(to, closest[i]);
+    normal_sum += std::abs(dot(a, b));
   }
   out.normal_sum = normal_sum;
   return out;
@@ -173,7 +152,7 @@ summarize(std::vector<double> values)
 }
 
 bool
-pointsToMeshDistances(const std::vector<Point3>& queries, const Mesh& mesh,
+pointsToMeshDistances(const std::vector<Vec3>& queries, const TriangleMesh& mesh,
                       std::vector<double>& distances, std::vector<std::uint32_t>* closest_triangles,
                       int threads)
 {
@@ -188,7 +167,8 @@ pointsToMeshDistances(const std::vector<Point3>& queries, const Mesh& mesh,
 }
 
 MeshComparison
-compareMeshes(const Mesh& reconstruction, const Mesh& reference, const EvaluationOptions& options)
+compareMeshes(const TriangleMesh& reconstruction, const TriangleMesh& reference,
+              const EvaluationOptions& options)
 {
   const auto start = std::chrono::steady_clock::now();
   MeshComparison result;
@@ -243,16 +223,16 @@ compareMeshes(const Mesh& reconstruction, const Mesh& reference, const Evaluatio
 }
 
 CloudDistance
-cloudToMeshDistance(const std::vector<Point3>& cloud, const Mesh& mesh,
+cloudToMeshDistance(const std::vector<Vec3>& cloud, const TriangleMesh& mesh,
                     const EvaluationOptions& options)
 {
   const auto start = std::chrono::steady_clock::now();
   CloudDistance result;
   result.error = checkMesh(mesh, "mesh");
-  std::vector<Point3> finite;
+  std::vector<Vec3> finite;
   finite.reserve(cloud.size());
-  for (const Point3& p : cloud)
-    if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))
+  for (const Vec3& p : cloud)
+    if (isFinite(p))
       finite.push_back(p);
   if (result.error.empty() && finite.empty())
     result.error = "the point cloud has no finite point";

@@ -1,6 +1,6 @@
 #include <pcl_simplex/eval/sampling.h>
 
-#include "parallel.h"
+#include "../core/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -30,7 +30,7 @@ unitDouble(std::uint64_t bits)
 } // namespace
 
 SurfaceSamples
-sampleSurface(const Mesh& mesh, std::size_t count, std::uint64_t seed, int threads)
+sampleSurface(const TriangleMesh& mesh, std::size_t count, std::uint64_t seed, int threads)
 {
   SurfaceSamples samples;
   if (!isValidMesh(mesh))
@@ -45,7 +45,7 @@ sampleSurface(const Mesh& mesh, std::size_t count, std::uint64_t seed, int threa
   if (count == 0 || !(total > 0.0) || !std::isfinite(total))
     return samples;
 
-  std::vector<Point3> points(count);
+  std::vector<Vec3> points(count);
   std::vector<std::uint32_t> tris(count);
   const std::uint64_t stream = splitMix64(seed ^ 0x5EEDC0FFEEull);
   const std::int64_t n = static_cast<std::int64_t>(count);
@@ -64,15 +64,14 @@ sampleSurface(const Mesh& mesh, std::size_t count, std::uint64_t seed, int threa
     while (t > 0 && cdf[t] == cdf[t - 1]) // only for target rounding onto the last value
       --t;
     const auto& tri = mesh.triangles[t];
-    const Point3& a = mesh.points[tri[0]];
-    const Point3& b = mesh.points[tri[1]];
-    const Point3& c = mesh.points[tri[2]];
+    const Vec3& a = mesh.points[tri[0]];
+    const Vec3& b = mesh.points[tri[1]];
+    const Vec3& c = mesh.points[tri[2]];
     const double r = std::sqrt(u1);
     const double wa = 1.0 - r;
     const double wb = r * (1.0 - u2);
     const double wc = r * u2;
-    points[i] = {{wa * a[0] + wb * b[0] + wc * c[0], wa * a[1] + wb * b[1] + wc * c[1],
-                  wa * a[2] + wb * b[2] + wc * c[2]}};
+    points[i] = wa * a + wb * b + wc * c;
     tris[i] = static_cast<std::uint32_t>(t);
   }
 

@@ -3,7 +3,6 @@ add_library(pcl_simplex
   simplex_mesh_reconstruction.cpp
   mesh_conversion.cpp
   flann_closest_point.cpp
-  intersection_finder.cpp
 )
 add_library(pcl_simplex::pcl_simplex ALIAS pcl_simplex)
 target_include_directories(pcl_simplex PUBLIC
@@ -14,7 +13,7 @@ target_link_libraries(pcl_simplex PUBLIC pcl_simplex_core pcl_common pcl_kdtree 
 # FLANN's headers pull LZ4 symbols (serialisation) that Debian's flann_cpp target does not carry.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
-target_link_libraries(pcl_simplex PRIVATE PkgConfig::LZ4 pcl_simplex_eval)
+target_link_libraries(pcl_simplex PRIVATE PkgConfig::LZ4)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_simplex PRIVATE OpenMP::OpenMP_CXX)
 endif()

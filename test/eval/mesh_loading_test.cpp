@@ -11,6 +11,9 @@
 #include <string>
 
 using namespace pcl_simplex::eval;
+using pcl_simplex::TriangleMesh;
+using pcl_simplex::Vec3;
+namespace test = pcl_simplex::test;
 
 namespace {
 
@@ -40,7 +43,7 @@ const char* kVtk = "# vtk DataFile Version 3.0\nsquare\nASCII\nDATASET POLYDATA\
                    "POLYGONS 2 9\n4 0 1 2 3\n3 3 2 4\n";
 
 void
-expectSquareWithRoof(const Mesh& m, const MeshLoadInfo& info)
+expectSquareWithRoof(const TriangleMesh& m, const MeshLoadInfo& info)
 {
   EXPECT_EQ(m.points.size(), 5u);
   ASSERT_EQ(m.triangles.size(), 3u);
@@ -70,7 +73,7 @@ TEST(MeshLoading, PlyObjVtkWithFanTriangulation)
   for (const auto& f : files) {
     const std::string path = tempPath(f.first);
     writeFile(path, f.second);
-    Mesh m;
+    TriangleMesh m;
     std::string error;
     MeshLoadInfo info;
     ASSERT_TRUE(loadMesh(path, m, &error, true, &info)) << f.first << ": " << error;
@@ -82,7 +85,7 @@ TEST(MeshLoading, PlyObjVtkWithFanTriangulation)
 
 TEST(MeshLoading, ErrorsAreReported)
 {
-  Mesh m;
+  TriangleMesh m;
   std::string error;
   EXPECT_FALSE(loadMesh(tempPath("does_not_exist.ply"), m, &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos);
@@ -103,7 +106,7 @@ TEST(MeshLoading, ErrorsAreReported)
   EXPECT_NE(error.find("unsupported"), std::string::npos);
 
   // The PLY without faces is still a valid point cloud.
-  std::vector<Point3> points;
+  std::vector<Vec3> points;
   EXPECT_TRUE(loadPoints(no_faces, points, &error)) << error;
   EXPECT_EQ(points.size(), 3u);
   for (const auto& p : {no_faces, garbage, wrong_ext})
@@ -116,12 +119,12 @@ TEST(MeshLoading, PcdPoints)
   writeFile(path, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 8\nTYPE F F F\nCOUNT 1 1 1\n"
                   "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
                   "1 2 3.25\n-1 0.5 0.125\n");
-  std::vector<Point3> points;
+  std::vector<Vec3> points;
   std::string error;
   ASSERT_TRUE(loadPoints(path, points, &error)) << error;
   ASSERT_EQ(points.size(), 2u);
-  EXPECT_EQ(points[0], (Point3{{1, 2, 3.25}}));
-  EXPECT_EQ(points[1], (Point3{{-1, 0.5, 0.125}}));
+  EXPECT_EQ(points[0], (Vec3{1, 2, 3.25}));
+  EXPECT_EQ(points[1], (Vec3{-1, 0.5, 0.125}));
   std::remove(path.c_str());
 }
 
@@ -131,7 +134,7 @@ TEST(SharedData, BunnyDecimationIsCloseToTheFullBunny)
   const std::string res2 = sharedData("stanford_bunny/reconstruction/bun_zipper_res2.ply");
   if (!exists(full) || !exists(res2))
     GTEST_SKIP() << "shared data not found under " << PCL_SIMPLEX_SHARED_DATA_DIR;
-  Mesh reference, decimated;
+  TriangleMesh reference, decimated;
   std::string error;
   ASSERT_TRUE(loadMesh(full, reference, &error)) << error;
   ASSERT_TRUE(loadMesh(res2, decimated, &error)) << error;

@@ -1,6 +1,6 @@
 #include <pcl_simplex/eval/evaluate.h>
 #include <pcl_simplex/eval/metrics.h>
-#include <pcl_simplex/eval/point_triangle.h>
+#include <pcl_simplex/core/point_triangle.h>
 #include <pcl_simplex/eval/report.h>
 #include <pcl_simplex/eval/sampling.h>
 
@@ -11,17 +11,20 @@
 #include <cmath>
 
 using namespace pcl_simplex::eval;
+using pcl_simplex::TriangleMesh;
+using pcl_simplex::Vec3;
+namespace test = pcl_simplex::test;
 
 namespace {
 
 /** Grid of nx x ny quads (2 triangles each) over [x0, x1] x [y0, y1] at z = 0, normal +z. */
-Mesh
+TriangleMesh
 planeGrid(double x0, double x1, double y0, double y1, int nx, int ny)
 {
-  Mesh m;
+  TriangleMesh m;
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i <= nx; ++i)
-      m.points.push_back({{x0 + (x1 - x0) * i / nx, y0 + (y1 - y0) * j / ny, 0.0}});
+      m.points.push_back({x0 + (x1 - x0) * i / nx, y0 + (y1 - y0) * j / ny, 0.0});
   auto id = [nx](int i, int j) { return static_cast<std::uint32_t>(j * (nx + 1) + i); };
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -32,12 +35,12 @@ planeGrid(double x0, double x1, double y0, double y1, int nx, int ny)
 }
 
 double
-minFacetPlaneDistance(const Mesh& mesh)
+minFacetPlaneDistance(const TriangleMesh& mesh)
 {
   double h_min = 1e300;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Point3 n = faceNormal(mesh, t);
-    const Point3& a = mesh.points[mesh.triangles[t][0]];
+    const Vec3 n = faceNormal(mesh, t);
+    const Vec3& a = mesh.points[mesh.triangles[t][0]];
     h_min = std::min(h_min, n[0] * a[0] + n[1] * a[1] + n[2] * a[2]);
   }
   return h_min;
@@ -47,7 +50,7 @@ minFacetPlaneDistance(const Mesh& mesh)
 
 TEST(Sampling, DeterministicOnSurfaceAndThreadIndependent)
 {
-  const Mesh mesh = test::bumpyTorus(1.0, 0.3, 40, 20, 0.05, 3, 2);
+  const TriangleMesh mesh = test::bumpyTorus(1.0, 0.3, 40, 20, 0.05, 3, 2);
   const SurfaceSamples a = sampleSurface(mesh, 5000, 7, 1);
   const SurfaceSamples b = sampleSurface(mesh, 5000, 7, 2);
   const SurfaceSamples c = sampleSurface(mesh, 5000, 8, 2);
@@ -69,9 +72,9 @@ TEST(Sampling, DeterministicOnSurfaceAndThreadIndependent)
 TEST(Sampling, UniformByArea)
 {
   // Two triangles of areas 1 and 3 and a zero-area one: expected shares 1/4, 3/4, 0.
-  Mesh mesh;
-  mesh.points = {{{0, 0, 0}}, {{2, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}, {{3, 0, 1}}, {{0, 2, 1}},
-                 {{5, 5, 5}}, {{6, 6, 6}}, {{7, 7, 7}}};
+  TriangleMesh mesh;
+  mesh.points = {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {0, 0, 1}, {3, 0, 1}, {0, 2, 1},
+                 {5, 5, 5}, {6, 6, 6}, {7, 7, 7}};
   mesh.triangles = {{{0, 1, 2}}, {{6, 7, 8}}, {{3, 4, 5}}};
   const std::size_t n = 200000;
   const SurfaceSamples s = sampleSurface(mesh, n, 3);
@@ -93,7 +96,7 @@ TEST(Sampling, UniformByArea)
 
 TEST(Metrics, IdenticalMeshesGiveZero)
 {
-  const Mesh mesh = test::bumpyTorus(1.0, 0.3, 120, 60, 0.05, 5, 3);
+  const TriangleMesh mesh = test::bumpyTorus(1.0, 0.3, 120, 60, 0.05, 5, 3);
   EvaluationOptions options;
   options.samples = 50000;
   const MeshComparison c = compareMeshes(mesh, mesh, options);
@@ -118,8 +121,8 @@ TEST(Metrics, ConcentricSpheresGiveTheOffset)
   // (h_min: smallest facet-plane distance of the unit mesh), so d >= 1.01 h_min - 1; and x -> 1.01 x
   // maps one mesh onto the other with |1.01 x - x| <= 0.01, so d <= 0.01. Level 6 faceting makes
   // 1 - h_min ~ 6e-5, i.e. the bounds are within 0.6 % of the 0.01 offset.
-  const Mesh inner = test::icosphere(6, 1.0);
-  const Mesh outer = test::icosphere(6, 1.01);
+  const TriangleMesh inner = test::icosphere(6, 1.0);
+  const TriangleMesh outer = test::icosphere(6, 1.01);
   const double lower = 1.01 * minFacetPlaneDistance(inner) - 1.0;
   ASSERT_GT(lower, 0.0099);
   const double diag = boundingBox(outer).diagonal();
@@ -159,8 +162,8 @@ TEST(Metrics, HalfSquareAgainstSquareIsAnalytic)
   // P(d <= tau) = 0.5 + tau. Tolerances: 5 standard errors for N = 200,000 (mean: sd 0.161 ->
   // 1.8e-3; quantile: sqrt(.95 .05 / N) / density 1 -> 2.4e-3; fraction: 5.4e-3; max: the gap
   // to 0.5 exceeds 1e-3 with probability (1 - 1e-3)^(N/2) ~ 1e-43).
-  const Mesh reference = planeGrid(0, 1, 0, 1, 20, 20);
-  const Mesh half = planeGrid(0, 0.5, 0, 1, 10, 20);
+  const TriangleMesh reference = planeGrid(0, 1, 0, 1, 20, 20);
+  const TriangleMesh half = planeGrid(0, 0.5, 0, 1, 10, 20);
   const double diag = std::sqrt(2.0);
   EvaluationOptions options;
   options.fscore_thresholds = {0.1, 0.2};
@@ -186,11 +189,11 @@ TEST(Metrics, NormalConsistencyIsTheCosineOfTheTilt)
 {
   // Reconstruction: the unit square rotated by 30 degrees about the x axis. Every face normal
   // makes 30 degrees with every reference normal, whichever face is matched.
-  const Mesh reference = planeGrid(0, 1, 0, 1, 8, 8);
-  Mesh tilted = reference;
+  const TriangleMesh reference = planeGrid(0, 1, 0, 1, 8, 8);
+  TriangleMesh tilted = reference;
   const double a = 30.0 * 3.14159265358979323846 / 180.0;
-  for (Point3& p : tilted.points)
-    p = {{p[0], p[1] * std::cos(a), p[1] * std::sin(a)}};
+  for (Vec3& p : tilted.points)
+    p = {p[0], p[1] * std::cos(a), p[1] * std::sin(a)};
   EvaluationOptions options;
   options.samples = 20000;
   const MeshComparison c = compareMeshes(tilted, reference, options);
@@ -200,8 +203,8 @@ TEST(Metrics, NormalConsistencyIsTheCosineOfTheTilt)
 
 TEST(Metrics, ResultsDoNotDependOnThreads)
 {
-  const Mesh a = test::bumpyTorus(1.0, 0.3, 80, 40, 0.05, 5, 3);
-  const Mesh b = test::torus(1.0, 0.31, 70, 30);
+  const TriangleMesh a = test::bumpyTorus(1.0, 0.3, 80, 40, 0.05, 5, 3);
+  const TriangleMesh b = test::torus(1.0, 0.31, 70, 30);
   EvaluationOptions one, two;
   one.samples = two.samples = 30000;
   one.threads = 1;
@@ -219,17 +222,17 @@ TEST(Metrics, ResultsDoNotDependOnThreads)
 
 TEST(Metrics, InvalidInputsAreReported)
 {
-  const Mesh good = test::icosphere(1);
-  Mesh empty;
+  const TriangleMesh good = test::icosphere(1);
+  TriangleMesh empty;
   MeshComparison c = compareMeshes(empty, good);
   EXPECT_FALSE(c.valid);
   EXPECT_NE(c.error.find("no triangles"), std::string::npos);
   EXPECT_TRUE(std::isnan(c.chamfer_l1));
-  Mesh flat;
-  flat.points = {{{0, 0, 0}}, {{1, 0, 0}}, {{2, 0, 0}}};
+  TriangleMesh flat;
+  flat.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   flat.triangles = {{{0, 1, 2}}};
   EXPECT_FALSE(compareMeshes(good, flat).valid);
-  Mesh bad = good;
+  TriangleMesh bad = good;
   bad.triangles[0][0] = 100000;
   EXPECT_FALSE(compareMeshes(bad, good).valid);
   EXPECT_FALSE(cloudToMeshDistance({}, good).valid);
@@ -242,11 +245,11 @@ TEST(Metrics, InvalidInputsAreReported)
 TEST(Metrics, CloudToMeshDistance)
 {
   // Points (i/10, i/10, i/10): distance i/10 to the square z = 0; cloud diagonal sqrt 3.
-  const Mesh square = planeGrid(0, 1, 0, 1, 4, 4);
-  std::vector<Point3> cloud;
+  const TriangleMesh square = planeGrid(0, 1, 0, 1, 4, 4);
+  std::vector<Vec3> cloud;
   for (int i = 0; i <= 10; ++i)
-    cloud.push_back({{i / 10.0, i / 10.0, i / 10.0}});
-  cloud.push_back({{std::nan(""), 0.0, 0.0}}); // skipped
+    cloud.push_back({i / 10.0, i / 10.0, i / 10.0});
+  cloud.push_back({std::nan(""), 0.0, 0.0}); // skipped
   const CloudDistance d = cloudToMeshDistance(cloud, square);
   ASSERT_TRUE(d.valid) << d.error;
   const double s3 = std::sqrt(3.0);
@@ -273,8 +276,8 @@ TEST(Metrics, PercentileFollowsNumpyLinearRule)
 
 TEST(Report, JsonHasTheDocumentedKeys)
 {
-  const Mesh a = test::icosphere(2, 1.0);
-  const Mesh b = test::icosphere(2, 1.02);
+  const TriangleMesh a = test::icosphere(2, 1.0);
+  const TriangleMesh b = test::icosphere(2, 1.02);
   EvaluationOptions options;
   options.samples = 2000;
   const EvaluationReport r = evaluateReconstruction(a, b, options);

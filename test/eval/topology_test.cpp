@@ -7,26 +7,16 @@
 #include <cmath>
 
 using namespace pcl_simplex::eval;
+using pcl_simplex::TriangleMesh;
+using pcl_simplex::Vec3;
+namespace test = pcl_simplex::test;
 
 namespace {
 
 TopologyReport
-topologyOf(const Mesh& mesh)
+topologyOf(const TriangleMesh& mesh)
 {
   return computeTopology(mesh);
-}
-
-/** Signed volume (divergence theorem): positive for outward-oriented closed meshes. */
-double
-signedVolume(const Mesh& m)
-{
-  double v = 0.0;
-  for (const auto& t : m.triangles) {
-    const Point3 &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]];
-    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-         a[2] * (b[0] * c[1] - b[1] * c[0]);
-  }
-  return v / 6.0;
 }
 
 void
@@ -51,7 +41,7 @@ expectClosedSurface(const TopologyReport& r, long genus)
 
 TEST(Topology, CubeIsWatertightGenusZero)
 {
-  const Mesh c = test::cube(1);
+  const TriangleMesh c = test::cube(1);
   EXPECT_GT(signedVolume(c), 0.0);
   const TopologyReport r = topologyOf(c);
   EXPECT_EQ(r.vertices, 8u);
@@ -66,7 +56,7 @@ TEST(Topology, CubeIsWatertightGenusZero)
 
 TEST(Topology, SphereIsWatertightGenusZero)
 {
-  const Mesh s = test::icosphere(4);
+  const TriangleMesh s = test::icosphere(4);
   EXPECT_NEAR(signedVolume(s), 4.0 / 3.0 * 3.14159265358979, 0.02);
   const TopologyReport r = topologyOf(s);
   EXPECT_EQ(r.faces, 20u * 256u);
@@ -84,11 +74,11 @@ TEST(Topology, TorusHasGenusOne)
 TEST(Topology, SeveralComponents)
 {
   // A sphere plus a torus (apart): 2 components, chi = 2 + 0, genus 0 + 1.
-  Mesh m = test::icosphere(2, 1.0);
-  const Mesh t = test::torus(1.0, 0.3, 20, 10);
+  TriangleMesh m = test::icosphere(2, 1.0);
+  const TriangleMesh t = test::torus(1.0, 0.3, 20, 10);
   const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
-  for (Point3 p : t.points)
-    m.points.push_back({{p[0] + 5.0, p[1], p[2]}});
+  for (Vec3 p : t.points)
+    m.points.push_back({p[0] + 5.0, p[1], p[2]});
   for (auto f : t.triangles)
     m.triangles.push_back({{f[0] + off, f[1] + off, f[2] + off}});
   const TopologyReport r = topologyOf(m);
@@ -100,7 +90,7 @@ TEST(Topology, SeveralComponents)
 
 TEST(Topology, HolesGiveBoundaryLoops)
 {
-  const Mesh sphere = test::icosphere(3);
+  const TriangleMesh sphere = test::icosphere(3);
   // One triangle removed: a triangular hole (3 boundary edges, 1 loop); a disk, chi = 1, genus 0.
   TopologyReport r = topologyOf(test::withoutTriangles(sphere, 100, 1));
   EXPECT_EQ(r.boundary_edges, 3u);
@@ -118,7 +108,7 @@ TEST(Topology, HolesGiveBoundaryLoops)
   EXPECT_EQ(r.boundary_loops, 1u);
 
   // Two separate holes: two loops, chi = 0 (an annulus), genus 0.
-  Mesh two = test::withoutTriangles(sphere, 1000, 1);
+  TriangleMesh two = test::withoutTriangles(sphere, 1000, 1);
   two = test::withoutTriangles(two, 10, 1);
   r = topologyOf(two);
   EXPECT_EQ(r.boundary_edges, 6u);
@@ -127,7 +117,7 @@ TEST(Topology, HolesGiveBoundaryLoops)
   EXPECT_EQ(r.genus, 0);
 
   // An open cylinder (torus grid without the wrap in one direction) has two boundary loops.
-  Mesh tube = test::torus(1.0, 0.3, 30, 12);
+  TriangleMesh tube = test::torus(1.0, 0.3, 30, 12);
   tube = test::withoutTriangles(tube, 0, 2 * 12); // the first ring of quads
   r = topologyOf(tube);
   EXPECT_EQ(r.boundary_loops, 2u);
@@ -139,8 +129,8 @@ TEST(Topology, HolesGiveBoundaryLoops)
 TEST(Topology, NonManifoldEdgeIsDetected)
 {
   // Three triangles on edge (0, 1).
-  Mesh m;
-  m.points = {{{0, 0, 0}}, {{1, 0, 0}}, {{0.5, 1, 0}}, {{0.5, -1, 0.2}}, {{0.5, 0, 1}}};
+  TriangleMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0.2}, {0.5, 0, 1}};
   m.triangles = {{{0, 1, 2}}, {{1, 0, 3}}, {{0, 1, 4}}};
   const TopologyReport r = topologyOf(m);
   EXPECT_EQ(r.edges, 7u);
@@ -156,8 +146,8 @@ TEST(Topology, NonManifoldEdgeIsDetected)
 TEST(Topology, BowTieVertexIsNonManifold)
 {
   // Two triangles touching at vertex 0 only.
-  Mesh m;
-  m.points = {{{0, 0, 0}}, {{1, 0, 0}}, {{1, 1, 0}}, {{-1, 0, 0}}, {{-1, -1, 0}}};
+  TriangleMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
   m.triangles = {{{0, 1, 2}}, {{0, 3, 4}}};
   const TopologyReport r = topologyOf(m);
   EXPECT_EQ(r.non_manifold_edges, 0u);
@@ -170,7 +160,7 @@ TEST(Topology, BowTieVertexIsNonManifold)
 TEST(Topology, OrientationDefects)
 {
   // Flip one face of a closed sphere: its 3 edges become inconsistent; still orientable.
-  Mesh s = test::icosphere(2);
+  TriangleMesh s = test::icosphere(2);
   std::swap(s.triangles[5][1], s.triangles[5][2]);
   TopologyReport r = topologyOf(s);
   EXPECT_EQ(r.inconsistent_edges, 3u);
@@ -179,14 +169,14 @@ TEST(Topology, OrientationDefects)
   EXPECT_EQ(r.genus, 0);
 
   // Moebius strip: a ring of quads whose last quad joins with a half twist.
-  Mesh strip;
+  TriangleMesh strip;
   const int n = 12;
   const double pi = 3.14159265358979323846;
   for (int i = 0; i < n; ++i) {
     const double a = 2 * pi * i / n, w = 0.3;
     for (int side = -1; side <= 1; side += 2) {
       const double s_off = side * w * std::cos(a / 2), z = side * w * std::sin(a / 2);
-      strip.points.push_back({{(1 + s_off) * std::cos(a), (1 + s_off) * std::sin(a), z}});
+      strip.points.push_back({(1 + s_off) * std::cos(a), (1 + s_off) * std::sin(a), z});
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -208,8 +198,8 @@ TEST(Topology, OrientationDefects)
 
 TEST(Topology, DegenerateDuplicateAndUnreferenced)
 {
-  Mesh m = test::cube(1);
-  m.points.push_back({{9, 9, 9}});                 // unreferenced
+  TriangleMesh m = test::cube(1);
+  m.points.push_back({9, 9, 9});                 // unreferenced
   m.triangles.push_back({{0, 0, 1}});              // repeated index: ignored
   m.triangles.push_back({{0, 1, 100}});            // out of range: ignored
   const TopologyReport r = topologyOf(m);
@@ -221,7 +211,7 @@ TEST(Topology, DegenerateDuplicateAndUnreferenced)
   EXPECT_TRUE(r.watertight);
   EXPECT_EQ(r.genus, 0);
 
-  Mesh d = test::cube(1);
+  TriangleMesh d = test::cube(1);
   d.triangles.push_back(d.triangles[3]);
   const TopologyReport rd = topologyOf(d);
   EXPECT_EQ(rd.duplicate_faces, 1u);
@@ -229,7 +219,7 @@ TEST(Topology, DegenerateDuplicateAndUnreferenced)
   EXPECT_EQ(rd.self_intersections.pairs, 1u); // a duplicate face coincides with its original
   EXPECT_FALSE(rd.watertight);
 
-  const TopologyReport empty = topologyOf(Mesh());
+  const TopologyReport empty = topologyOf(TriangleMesh());
   EXPECT_EQ(empty.faces, 0u);
   EXPECT_FALSE(empty.watertight);
   EXPECT_EQ(empty.components, 0u);

@@ -48,7 +48,7 @@ constexpr int kMinPanelSize = 16;
 constexpr int kMaxWindowSize = 16384; // a common GL_MAX_RENDERBUFFER_SIZE (Mesa llvmpipe)
 
 bool
-finite(const Vec3& p)
+finite(const pcl_simplex::Vec3& p)
 {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
@@ -65,7 +65,7 @@ CleanMesh
 clean(const pcl::PolygonMesh& in)
 {
   CleanMesh out;
-  std::vector<Vec3> points;
+  std::vector<pcl_simplex::Vec3> points;
   if (!eval::pointsFromCloud(in.cloud, points)) {
     out.skipped_polygons = in.polygons.size();
     return out;
@@ -227,7 +227,7 @@ makeRenderer(const RenderOptions& o, const Camera& cam, const pcl::PolygonMesh* 
 std::optional<Box>
 meshBounds(const pcl::PolygonMesh& mesh)
 {
-  std::vector<Vec3> points;
+  std::vector<pcl_simplex::Vec3> points;
   if (!eval::pointsFromCloud(mesh.cloud, points))
     return std::nullopt;
   std::optional<Box> box;
@@ -238,7 +238,7 @@ meshBounds(const pcl::PolygonMesh& mesh)
     if (!valid)
       continue;
     for (const auto v : poly.vertices) {
-      const Vec3& p = points[v];
+      const pcl_simplex::Vec3& p = points[v];
       merge(box, Box{{p[0], p[0], p[1], p[1], p[2], p[2]}});
     }
   }

@@ -11,8 +11,8 @@
  * with one more ring per pass until no triangle crosses another or the passes run out.
  * Connectivity never changes.
  *
- * The search for crossing triangles sits behind IntersectionFinder so that the core stays free
- * of a spatial index; the PCL adapter passes a BVH-based one (pcl_simplex/intersection_finder.h).
+ * The search for crossing triangles sits behind IntersectionFinder; the core's BVH-based one is
+ * BvhIntersectionFinder (bvh_intersection_finder.h), which the PCL adapter passes.
  */
 #pragma once
 

@@ -25,7 +25,7 @@ struct EvaluationReport
  * report.distances.error; the topology is still computed).
  * \param[in] with_topology false skips the topology (and self-intersection) analysis */
 EvaluationReport
-evaluateReconstruction(const Mesh& reconstruction, const Mesh& reference,
+evaluateReconstruction(const TriangleMesh& reconstruction, const TriangleMesh& reference,
                        const EvaluationOptions& options = EvaluationOptions(),
                        const TopologyOptions& topology_options = TopologyOptions(),
                        bool with_topology = true);

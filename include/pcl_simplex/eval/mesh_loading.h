@@ -1,11 +1,11 @@
 /**
  * \file mesh_loading.h
- * \brief Read meshes and point clouds with PCL's readers into the plain evaluation types
+ * \brief Read meshes and point clouds with PCL's readers into the core's TriangleMesh and Vec3
  * (the only part of the evaluation library that needs PCL: target pcl_simplex_eval_io).
  */
 #pragma once
 
-#include <pcl_simplex/eval/mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
 
 #include <string>
 #include <vector>
@@ -30,14 +30,14 @@ struct MeshLoadInfo
 /** \brief x, y, z of every point of a PCLPointCloud2 (any numeric field type, exact for
  * float32/float64). \return false (with error) when a coordinate field is missing. */
 bool
-pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Point3>& points,
+pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Vec3>& points,
                 std::string* error = nullptr);
 
 /** \brief Convert a pcl::PolygonMesh, triangulating polygons with n > 3 vertices as a fan
  * (v0, v_i, v_i+1). Polygons with fewer than 3 vertices or bad indices are skipped. */
 bool
-fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, Mesh& mesh, MeshLoadInfo* info = nullptr,
-                std::string* error = nullptr);
+fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh,
+                MeshLoadInfo* info = nullptr, std::string* error = nullptr);
 
 /** \brief Load a .ply (PCL's PLY reader, VTK as fallback), .obj, .vtk or .stl (VTK readers)
  * mesh.
@@ -45,13 +45,13 @@ fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, Mesh& mesh, MeshLoadInfo* 
  * STL; changes nothing on a clean indexed mesh)
  * \return false (with error) when the file cannot be read or holds no triangle */
 bool
-loadMesh(const std::string& path, Mesh& mesh, std::string* error = nullptr, bool weld = true,
-         MeshLoadInfo* info = nullptr);
+loadMesh(const std::string& path, TriangleMesh& mesh, std::string* error = nullptr,
+         bool weld = true, MeshLoadInfo* info = nullptr);
 
 /** \brief Load the x, y, z of a .pcd or .ply point cloud (the vertices of a .ply mesh).
  * \return false (with error) when the file cannot be read or holds no point */
 bool
-loadPoints(const std::string& path, std::vector<Point3>& points, std::string* error = nullptr);
+loadPoints(const std::string& path, std::vector<Vec3>& points, std::string* error = nullptr);
 
 } // namespace eval
 } // namespace pcl_simplex

@@ -4,7 +4,7 @@
  *
  * Definitions follow shared/reference/evaluation-and-formats.md §1.8 (ConvONet set + Hausdorff):
  *  - S_R: N samples on the reconstruction R, S_G: N samples on the reference G (area-uniform,
- *    sampling.h), d(x, M) the exact distance from x to the triangles of M (bvh.h).
+ *    sampling.h), d(x, M) the exact distance from x to the triangles of M (core/bvh.h).
  *  - accuracy = mean over S_R of d(r, G), completeness = mean over S_G of d(g, R),
  *    chamfer_l1 = (accuracy + completeness) / 2,
  *    hausdorff = max(max d(r, G), max d(g, R)), hd95 = max of the two one-sided 95th percentiles,
@@ -20,7 +20,7 @@
  */
 #pragma once
 
-#include <pcl_simplex/eval/mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
 
 #include <cstdint>
 #include <string>
@@ -93,13 +93,13 @@ struct CloudDistance
 
 /** \brief Symmetric sampled distance metrics between a reconstruction and a reference mesh. */
 MeshComparison
-compareMeshes(const Mesh& reconstruction, const Mesh& reference,
+compareMeshes(const TriangleMesh& reconstruction, const TriangleMesh& reference,
               const EvaluationOptions& options = EvaluationOptions());
 
 /** \brief Distance from every point of cloud to the surface of mesh (no sampling), normalised by
  * the cloud's bounding-box diagonal. Non-finite points are skipped. */
 CloudDistance
-cloudToMeshDistance(const std::vector<Point3>& cloud, const Mesh& mesh,
+cloudToMeshDistance(const std::vector<Vec3>& cloud, const TriangleMesh& mesh,
                     const EvaluationOptions& options = EvaluationOptions());
 
 /** \brief Exact distance from each query to mesh, plus the closest triangle per query.
@@ -107,7 +107,7 @@ cloudToMeshDistance(const std::vector<Point3>& cloud, const Mesh& mesh,
  * \param[out] closest_triangles optional closest triangle ids, one per query
  * \return false if mesh fails isValidMesh() or has no triangle of positive area */
 bool
-pointsToMeshDistances(const std::vector<Point3>& queries, const Mesh& mesh,
+pointsToMeshDistances(const std::vector<Vec3>& queries, const TriangleMesh& mesh,
                       std::vector<double>& distances,
                       std::vector<std::uint32_t>* closest_triangles = nullptr, int threads = 0);
 

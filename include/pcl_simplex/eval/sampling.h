@@ -4,7 +4,7 @@
  */
 #pragma once
 
-#include <pcl_simplex/eval/mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
 
 #include <cstdint>
 #include <vector>
@@ -15,8 +15,8 @@ namespace eval {
 /** \brief Points on a mesh surface with the triangle each one was drawn from. */
 struct SurfaceSamples
 {
-  std::vector<Point3> points;
-  std::vector<std::uint32_t> triangles; ///< index into Mesh::triangles, one per point
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> triangles; ///< index into TriangleMesh::triangles, one per point
 };
 
 /** \brief Draw count points uniformly by area on the surface of mesh.
@@ -30,7 +30,7 @@ struct SurfaceSamples
  * \param[in] threads OpenMP threads, 0 = OpenMP default
  */
 SurfaceSamples
-sampleSurface(const Mesh& mesh, std::size_t count, std::uint64_t seed, int threads = 0);
+sampleSurface(const TriangleMesh& mesh, std::size_t count, std::uint64_t seed, int threads = 0);
 
 } // namespace eval
 } // namespace pcl_simplex

@@ -1,20 +1,16 @@
-#include <pcl_simplex/eval/point_triangle.h>
-
-#include "vec_math.h"
+#include <pcl_simplex/core/point_triangle.h>
 
 #include <algorithm>
 
 namespace pcl_simplex {
-namespace eval {
 
 double
-squaredDistanceSegmentSegment(const Point3& p0, const Point3& p1, const Point3& q0,
-                              const Point3& q1, Point3* closest_p, Point3* closest_q)
+squaredDistanceSegmentSegment(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1,
+                              Vec3* closest_p, Vec3* closest_q)
 {
-  using namespace detail;
-  const Point3 d1 = sub(p1, p0);
-  const Point3 d2 = sub(q1, q0);
-  const Point3 r = sub(p0, q0);
+  const Vec3 d1 = p1 - p0;
+  const Vec3 d2 = q1 - q0;
+  const Vec3 r = p0 - q0;
   const double a = dot(d1, d1);
   const double e = dot(d2, d2);
   const double f = dot(d2, r);
@@ -48,8 +44,8 @@ squaredDistanceSegmentSegment(const Point3& p0, const Point3& p1, const Point3& 
       }
     }
   }
-  const Point3 cp = add(p0, scale(s, d1));
-  const Point3 cq = add(q0, scale(t, d2));
+  const Vec3 cp = p0 + s * d1;
+  const Vec3 cq = q0 + t * d2;
   if (closest_p)
     *closest_p = cp;
   if (closest_q)
@@ -57,5 +53,4 @@ squaredDistanceSegmentSegment(const Point3& p0, const Point3& p1, const Point3& 
   return squaredDistance(cp, cq);
 }
 
-} // namespace eval
 } // namespace pcl_simplex

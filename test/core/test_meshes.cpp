@@ -5,35 +5,33 @@
 #include <utility>
 
 namespace pcl_simplex {
-namespace eval {
 namespace test {
 
 namespace {
 
-Point3
-onSphere(const Point3& p, double radius, const Point3& centre)
+Vec3
+onSphere(const Vec3& p, double radius, const Vec3& centre)
 {
-  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-  return {{centre[0] + radius * p[0] / n, centre[1] + radius * p[1] / n,
-           centre[2] + radius * p[2] / n}};
+  const double n = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+  return {centre.x + radius * p.x / n, centre.y + radius * p.y / n, centre.z + radius * p.z / n};
 }
 
 } // namespace
 
-Mesh
-icosphere(int levels, double radius, const Point3& centre)
+TriangleMesh
+icosphere(int levels, double radius, const Vec3& centre)
 {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Point3> p = {{{-1, t, 0}}, {{1, t, 0}},  {{-1, -t, 0}}, {{1, -t, 0}},
-                           {{0, -1, t}}, {{0, 1, t}},  {{0, -1, -t}}, {{0, 1, -t}},
-                           {{t, 0, -1}}, {{t, 0, 1}},  {{-t, 0, -1}}, {{-t, 0, 1}}};
+  std::vector<Vec3> p = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
+                         {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
+                         {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   std::vector<std::array<std::uint32_t, 3>> f = {
       {{0, 11, 5}}, {{0, 5, 1}},  {{0, 1, 7}},   {{0, 7, 10}}, {{0, 10, 11}},
       {{1, 5, 9}},  {{5, 11, 4}}, {{11, 10, 2}}, {{10, 7, 6}}, {{7, 1, 8}},
       {{3, 9, 4}},  {{3, 4, 2}},  {{3, 2, 6}},   {{3, 6, 8}},  {{3, 8, 9}},
       {{4, 9, 5}},  {{2, 4, 11}}, {{6, 2, 10}},  {{8, 6, 7}},  {{9, 8, 1}}};
   for (auto& q : p)
-    q = onSphere(q, 1.0, {{0, 0, 0}});
+    q = onSphere(q, 1.0, {0, 0, 0});
   for (int level = 0; level < levels; ++level) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
     auto mid = [&](std::uint32_t a, std::uint32_t b) {
@@ -41,9 +39,8 @@ icosphere(int levels, double radius, const Point3& centre)
       const auto it = midpoint.find(key);
       if (it != midpoint.end())
         return it->second;
-      const Point3 m{{0.5 * (p[a][0] + p[b][0]), 0.5 * (p[a][1] + p[b][1]),
-                      0.5 * (p[a][2] + p[b][2])}};
-      p.push_back(onSphere(m, 1.0, {{0, 0, 0}}));
+      const Vec3 m{0.5 * (p[a].x + p[b].x), 0.5 * (p[a].y + p[b].y), 0.5 * (p[a].z + p[b].z)};
+      p.push_back(onSphere(m, 1.0, {0, 0, 0}));
       const std::uint32_t id = static_cast<std::uint32_t>(p.size() - 1);
       midpoint.emplace(key, id);
       return id;
@@ -60,24 +57,24 @@ icosphere(int levels, double radius, const Point3& centre)
     }
     f.swap(g);
   }
-  Mesh mesh;
+  TriangleMesh mesh;
   for (const auto& q : p)
     mesh.points.push_back(onSphere(q, radius, centre));
   mesh.triangles = f;
   return mesh;
 }
 
-Mesh
+TriangleMesh
 cube(int n, double size)
 {
-  Mesh mesh;
+  TriangleMesh mesh;
   std::map<std::array<long, 3>, std::uint32_t> index;
   auto vertex = [&](long i, long j, long k) {
     const std::array<long, 3> key{{i, j, k}};
     const auto it = index.find(key);
     if (it != index.end())
       return it->second;
-    mesh.points.push_back({{size * i / n, size * j / n, size * k / n}});
+    mesh.points.push_back({size * i / n, size * j / n, size * k / n});
     const std::uint32_t id = static_cast<std::uint32_t>(mesh.points.size() - 1);
     index.emplace(key, id);
     return id;
@@ -107,18 +104,18 @@ cube(int n, double size)
   return mesh;
 }
 
-Mesh
+TriangleMesh
 bumpyTorus(double R, double r, int u, int v, double amplitude, int k_u, int k_v)
 {
-  Mesh mesh;
+  TriangleMesh mesh;
   const double pi = 3.14159265358979323846;
   for (int i = 0; i < u; ++i)
     for (int j = 0; j < v; ++j) {
       const double theta = 2.0 * pi * i / u; // around the main axis
       const double phi = 2.0 * pi * j / v;   // around the tube
       const double rr = r + amplitude * std::sin(k_u * theta) * std::sin(k_v * phi);
-      mesh.points.push_back({{(R + rr * std::cos(phi)) * std::cos(theta),
-                              (R + rr * std::cos(phi)) * std::sin(theta), rr * std::sin(phi)}});
+      mesh.points.push_back({(R + rr * std::cos(phi)) * std::cos(theta),
+                             (R + rr * std::cos(phi)) * std::sin(theta), rr * std::sin(phi)});
     }
   auto id = [&](int i, int j) { return static_cast<std::uint32_t>((i % u) * v + (j % v)); };
   for (int i = 0; i < u; ++i)
@@ -130,16 +127,16 @@ bumpyTorus(double R, double r, int u, int v, double amplitude, int k_u, int k_v)
   return mesh;
 }
 
-Mesh
+TriangleMesh
 torus(double R, double r, int u, int v)
 {
   return bumpyTorus(R, r, u, v, 0.0, 0, 0);
 }
 
-Mesh
-withoutTriangles(const Mesh& mesh, std::size_t first, std::size_t count)
+TriangleMesh
+withoutTriangles(const TriangleMesh& mesh, std::size_t first, std::size_t count)
 {
-  Mesh out;
+  TriangleMesh out;
   out.points = mesh.points;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     if (t < first || t >= first + count)
@@ -158,5 +155,4 @@ unitRandom(std::uint64_t seed, std::uint64_t i)
 }
 
 } // namespace test
-} // namespace eval
 } // namespace pcl_simplex

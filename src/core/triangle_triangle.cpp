@@ -1,32 +1,28 @@
-#include <pcl_simplex/eval/point_triangle.h>
-#include <pcl_simplex/eval/triangle_triangle.h>
-
-#include "vec_math.h"
+#include <pcl_simplex/core/point_triangle.h>
+#include <pcl_simplex/core/triangle_triangle.h>
 
 #include <cmath>
 
 namespace pcl_simplex {
-namespace eval {
 
 namespace {
 
 /** Signed distances of p and q to the plane of (a, b, c); false for a degenerate triangle. */
 inline bool
-planeDistances(const Point3& p, const Point3& q, const Point3& a, const Point3& b, const Point3& c,
+planeDistances(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
                double& dp, double& dq)
 {
-  using namespace detail;
-  const Point3 n = cross(sub(b, a), sub(c, a));
+  const Vec3 n = cross(b - a, c - a);
   const double len = norm(n);
   if (!(len > 0.0))
     return false;
-  dp = dot(n, sub(p, a)) / len;
-  dq = dot(n, sub(q, a)) / len;
+  dp = dot(n, p - a) / len;
+  dq = dot(n, q - a) / len;
   return true;
 }
 
 inline bool
-nearTriangle(const Point3& x, const Point3& a, const Point3& b, const Point3& c, double eps2)
+nearTriangle(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c, double eps2)
 {
   return squaredDistancePointTriangle(x, a, b, c) <= eps2;
 }
@@ -34,8 +30,8 @@ nearTriangle(const Point3& x, const Point3& a, const Point3& b, const Point3& c,
 } // namespace
 
 bool
-segmentIntersectsTriangle(const Point3& p, const Point3& q, const Point3& a, const Point3& b,
-                          const Point3& c, double eps)
+segmentIntersectsTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                          const Vec3& c, double eps)
 {
   const double eps2 = eps * eps;
   double dp = 0.0, dq = 0.0;
@@ -61,25 +57,24 @@ segmentIntersectsTriangle(const Point3& p, const Point3& q, const Point3& a, con
   if (!((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)))
     return false;
   const double t = dp / (dp - dq);
-  const Point3 x{{p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * (q[2] - p[2])}};
+  const Vec3 x = p + t * (q - p);
   return nearTriangle(x, a, b, c, eps2);
 }
 
 bool
-trianglesIntersect(const Point3& a0, const Point3& a1, const Point3& a2, const Point3& b0,
-                   const Point3& b1, const Point3& b2, double eps)
+trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
+                   const Vec3& b1, const Vec3& b2, double eps)
 {
-  using namespace detail;
   // Quick rejection: all corners of one triangle strictly on one side of the other's plane.
-  auto separated = [eps](const Point3& x0, const Point3& x1, const Point3& x2, const Point3& y0,
-                         const Point3& y1, const Point3& y2) {
-    const Point3 n = cross(sub(x1, x0), sub(x2, x0));
+  auto separated = [eps](const Vec3& x0, const Vec3& x1, const Vec3& x2, const Vec3& y0,
+                         const Vec3& y1, const Vec3& y2) {
+    const Vec3 n = cross(x1 - x0, x2 - x0);
     const double len = norm(n);
     if (!(len > 0.0))
       return false;
-    const double d0 = dot(n, sub(y0, x0)) / len;
-    const double d1 = dot(n, sub(y1, x0)) / len;
-    const double d2 = dot(n, sub(y2, x0)) / len;
+    const double d0 = dot(n, y0 - x0) / len;
+    const double d1 = dot(n, y1 - x0) / len;
+    const double d2 = dot(n, y2 - x0) / len;
     return (d0 > eps && d1 > eps && d2 > eps) || (d0 < -eps && d1 < -eps && d2 < -eps);
   };
   if (separated(a0, a1, a2, b0, b1, b2) || separated(b0, b1, b2, a0, a1, a2))
@@ -92,5 +87,4 @@ trianglesIntersect(const Point3& a0, const Point3& a1, const Point3& a2, const P
          segmentIntersectsTriangle(b2, b0, a0, a1, a2, eps);
 }
 
-} // namespace eval
 } // namespace pcl_simplex

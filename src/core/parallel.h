@@ -1,6 +1,6 @@
 /**
  * \file parallel.h
- * \brief Private OpenMP helpers (compile without OpenMP too).
+ * \brief Private OpenMP helpers of the core and the evaluation library (compile without OpenMP too).
  */
 #pragma once
 
@@ -9,7 +9,6 @@
 #endif
 
 namespace pcl_simplex {
-namespace eval {
 namespace detail {
 
 /** \brief Threads to use for a request of `threads` (0 = OpenMP default, 1 without OpenMP). */
@@ -25,5 +24,4 @@ threadCount(int threads)
 }
 
 } // namespace detail
-} // namespace eval
 } // namespace pcl_simplex

@@ -2,7 +2,7 @@
  * \file self_intersection.h
  * \brief Count pairs of self-intersecting triangles of a mesh through a BVH (no O(n^2) scan).
  *
- * Rule for pairs that share vertices (by index; weld duplicate positions first, see mesh.h):
+ * Rule for pairs that share vertices (by index; weld duplicate positions first, weldDuplicateVertices() in triangle_mesh.h):
  *  - 3 shared vertices (duplicate face): intersecting (the faces coincide).
  *  - 2 shared vertices u, v (an edge): intersecting only when the two triangles are folded onto
  *    each other, i.e. the opposite vertex of one lies within eps of the other's plane on the same
@@ -18,7 +18,7 @@
  */
 #pragma once
 
-#include <pcl_simplex/eval/mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
 
 #include <array>
 #include <cstdint>
@@ -26,7 +26,6 @@
 #include <vector>
 
 namespace pcl_simplex {
-namespace eval {
 
 /** \brief Outcome of countSelfIntersections(). */
 struct SelfIntersections
@@ -43,15 +42,14 @@ struct SelfIntersections
 
 /** \brief True if triangles i and j of mesh intersect by the rule above (absolute eps). */
 bool
-meshTrianglesIntersect(const Mesh& mesh, std::uint32_t i, std::uint32_t j, double eps);
+meshTrianglesIntersect(const TriangleMesh& mesh, std::uint32_t i, std::uint32_t j, double eps);
 
 /** \brief Count self-intersecting triangle pairs.
  * \param[in] relative_tolerance eps as a fraction of the mesh bounding-box diagonal
  * \param[in] max_examples how many pairs to list in SelfIntersections::examples (lowest i first)
  * \param[in] threads OpenMP threads, 0 = OpenMP default */
 SelfIntersections
-countSelfIntersections(const Mesh& mesh, double relative_tolerance = 1e-9, int threads = 0,
+countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance = 1e-9, int threads = 0,
                        std::size_t max_examples = 10);
 
-} // namespace eval
 } // namespace pcl_simplex

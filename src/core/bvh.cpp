@@ -1,12 +1,11 @@
-#include <pcl_simplex/eval/bvh.h>
-#include <pcl_simplex/eval/point_triangle.h>
+#include <pcl_simplex/core/bvh.h>
+#include <pcl_simplex/core/point_triangle.h>
 
 #include <algorithm>
 #include <array>
 #include <numeric>
 
 namespace pcl_simplex {
-namespace eval {
 
 namespace {
 
@@ -38,6 +37,13 @@ struct Box
     grow(p, p);
   }
 
+  void
+  grow(const Vec3& p)
+  {
+    const double q[3] = {p.x, p.y, p.z};
+    grow(q, q);
+  }
+
   double
   halfArea() const
   {
@@ -55,12 +61,13 @@ struct BuildData
 };
 
 inline double
-squaredDistanceToBox(const Point3& p, const double* lo, const double* hi)
+squaredDistanceToBox(const Vec3& p, const double* lo, const double* hi)
 {
+  const double q[3] = {p.x, p.y, p.z};
   double d2 = 0.0;
   for (int k = 0; k < 3; ++k) {
-    const double below = lo[k] - p[k];
-    const double above = p[k] - hi[k];
+    const double below = lo[k] - q[k];
+    const double above = q[k] - hi[k];
     const double d = below > 0.0 ? below : (above > 0.0 ? above : 0.0);
     d2 += d * d;
   }
@@ -68,18 +75,18 @@ squaredDistanceToBox(const Point3& p, const double* lo, const double* hi)
 }
 
 inline double
-squaredDistanceToSlot(const Point3& p, const double* c)
+squaredDistanceToSlot(const Vec3& p, const double* c)
 {
-  const Point3 a{{c[0], c[1], c[2]}};
-  const Point3 b{{c[3], c[4], c[5]}};
-  const Point3 cc{{c[6], c[7], c[8]}};
+  const Vec3 a{c[0], c[1], c[2]};
+  const Vec3 b{c[3], c[4], c[5]};
+  const Vec3 cc{c[6], c[7], c[8]};
   return squaredDistancePointTriangle(p, a, b, cc);
 }
 
 } // namespace
 
 void
-TriangleBvh::build(const Mesh& mesh)
+TriangleBvh::build(const TriangleMesh& mesh)
 {
   std::vector<std::uint32_t> ids(mesh.triangles.size());
   std::iota(ids.begin(), ids.end(), 0u);
@@ -87,13 +94,13 @@ TriangleBvh::build(const Mesh& mesh)
 }
 
 void
-TriangleBvh::build(const Mesh& mesh, const std::vector<std::uint32_t>& triangle_ids)
+TriangleBvh::build(const TriangleMesh& mesh, const std::vector<std::uint32_t>& triangle_ids)
 {
   buildNodes(mesh, triangle_ids);
 }
 
 void
-TriangleBvh::buildNodes(const Mesh& mesh, std::vector<std::uint32_t> ids)
+TriangleBvh::buildNodes(const TriangleMesh& mesh, std::vector<std::uint32_t> ids)
 {
   nodes_.clear();
   corners_.clear();
@@ -110,7 +117,7 @@ TriangleBvh::buildNodes(const Mesh& mesh, std::vector<std::uint32_t> ids)
     const auto& t = mesh.triangles[ids[i]];
     Box& box = data.boxes[i];
     for (int k = 0; k < 3; ++k)
-      box.grow(mesh.points[t[k]].data());
+      box.grow(mesh.points[t[k]]);
     for (int k = 0; k < 3; ++k)
       data.centroids[i][k] = 0.5 * (box.lo[k] + box.hi[k]);
   }
@@ -238,7 +245,7 @@ TriangleBvh::buildNodes(const Mesh& mesh, std::vector<std::uint32_t> ids)
 }
 
 ClosestPointResult
-TriangleBvh::closestPoint(const Point3& p, double max_squared_distance, std::uint32_t hint) const
+TriangleBvh::closestPoint(const Vec3& p, double max_squared_distance, std::uint32_t hint) const
 {
   ClosestPointResult result;
   if (nodes_.empty())
@@ -304,19 +311,21 @@ TriangleBvh::closestPoint(const Point3& p, double max_squared_distance, std::uin
   if (best_slot == ClosestPointResult::kNoTriangle)
     return result;
   const double* c = corners + 9 * best_slot;
-  result.point = closestPointOnTriangle(p, Point3{{c[0], c[1], c[2]}}, Point3{{c[3], c[4], c[5]}},
-                                        Point3{{c[6], c[7], c[8]}});
+  result.point = closestPointOnTriangle(p, Vec3{c[0], c[1], c[2]}, Vec3{c[3], c[4], c[5]},
+                                        Vec3{c[6], c[7], c[8]});
   result.squared_distance = best;
   result.triangle = ids_[best_slot];
   return result;
 }
 
 void
-TriangleBvh::overlappingTriangles(const Point3& lo, const Point3& hi,
+TriangleBvh::overlappingTriangles(const Vec3& box_lo, const Vec3& box_hi,
                                   std::vector<std::uint32_t>& out) const
 {
   if (nodes_.empty())
     return;
+  const double lo[3] = {box_lo.x, box_lo.y, box_lo.z};
+  const double hi[3] = {box_hi.x, box_hi.y, box_hi.z};
   std::uint32_t stack[kStackSize];
   int top = 0;
   stack[top++] = 0;
@@ -363,5 +372,4 @@ TriangleBvh::depth() const
   return max_depth;
 }
 
-} // namespace eval
 } // namespace pcl_simplex

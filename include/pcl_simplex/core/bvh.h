@@ -1,18 +1,17 @@
 /**
  * \file bvh.h
- * \brief Bounding-volume hierarchy over the triangles of a Mesh: exact closest-point queries
+ * \brief Bounding-volume hierarchy over the triangles of a TriangleMesh: exact closest-point queries
  * (branch and bound on box distance) and box-overlap queries.
  */
 #pragma once
 
-#include <pcl_simplex/eval/mesh.h>
+#include <pcl_simplex/core/triangle_mesh.h>
 
 #include <cstdint>
 #include <limits>
 #include <vector>
 
 namespace pcl_simplex {
-namespace eval {
 
 /** \brief Result of TriangleBvh::closestPoint. triangle is kNoTriangle when nothing was found
  * within the bound. */
@@ -21,13 +20,13 @@ struct ClosestPointResult
   static constexpr std::uint32_t kNoTriangle = std::numeric_limits<std::uint32_t>::max();
 
   double squared_distance = std::numeric_limits<double>::infinity();
-  Point3 point{{0.0, 0.0, 0.0}};
-  std::uint32_t triangle = kNoTriangle; ///< index into Mesh::triangles
+  Vec3 point{0.0, 0.0, 0.0};
+  std::uint32_t triangle = kNoTriangle; ///< index into TriangleMesh::triangles
 };
 
 /** \brief Static axis-aligned BVH over mesh triangles, built with a binned surface-area heuristic.
  *
- * The tree keeps its own copy of the triangle corners (in leaf order), so the Mesh may be
+ * The tree keeps its own copy of the triangle corners (in leaf order), so the mesh may be
  * destroyed after build(). Queries are const and thread-safe and do not allocate.
  */
 class TriangleBvh
@@ -35,11 +34,11 @@ class TriangleBvh
 public:
   /** \brief Build over all triangles of mesh. */
   void
-  build(const Mesh& mesh);
+  build(const TriangleMesh& mesh);
 
   /** \brief Build over the listed triangles only; results report the original triangle ids. */
   void
-  build(const Mesh& mesh, const std::vector<std::uint32_t>& triangle_ids);
+  build(const TriangleMesh& mesh, const std::vector<std::uint32_t>& triangle_ids);
 
   /** \brief Number of triangles in the tree. */
   std::size_t
@@ -62,14 +61,14 @@ public:
    * tightens the initial bound and never changes the result. Ignored if not in the tree.
    */
   ClosestPointResult
-  closestPoint(const Point3& p,
+  closestPoint(const Vec3& p,
                double max_squared_distance = std::numeric_limits<double>::infinity(),
                std::uint32_t hint = ClosestPointResult::kNoTriangle) const;
 
   /** \brief Append to out the ids of the triangles whose bounding box overlaps [lo, hi]
    * (closed intervals). out is not cleared. */
   void
-  overlappingTriangles(const Point3& lo, const Point3& hi, std::vector<std::uint32_t>& out) const;
+  overlappingTriangles(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
 
   /** \brief Depth of the tree (1 for a single leaf, 0 when empty). */
   int
@@ -85,7 +84,7 @@ private:
   };
 
   void
-  buildNodes(const Mesh& mesh, std::vector<std::uint32_t> ids);
+  buildNodes(const TriangleMesh& mesh, std::vector<std::uint32_t> ids);
 
   std::vector<Node> nodes_;
   std::vector<double> corners_;        ///< 9 doubles per slot: a, b, c in leaf order
@@ -93,5 +92,4 @@ private:
   std::vector<std::uint32_t> slot_of_; ///< slot per original triangle id (or kNoTriangle)
 };
 
-} // namespace eval
 } // namespace pcl_simplex

@@ -1,44 +1,41 @@
-#include <pcl_simplex/eval/bvh.h>
-#include <pcl_simplex/eval/self_intersection.h>
-#include <pcl_simplex/eval/triangle_triangle.h>
+#include <pcl_simplex/core/bvh.h>
+#include <pcl_simplex/core/self_intersection.h>
+#include <pcl_simplex/core/triangle_triangle.h>
 
 #include "parallel.h"
-#include "vec_math.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace pcl_simplex {
-namespace eval {
 
 namespace {
 
 /** Two triangles sharing edge (u, v), opposite vertices p and q: folded onto each other? */
 bool
-foldedOverSharedEdge(const Point3& u, const Point3& v, const Point3& p, const Point3& q, double eps)
+foldedOverSharedEdge(const Vec3& u, const Vec3& v, const Vec3& p, const Vec3& q, double eps)
 {
-  using namespace detail;
-  const Point3 e = sub(v, u);
+  const Vec3 e = v - u;
   const double e2 = squaredNorm(e);
   if (!(e2 > 0.0))
     return false;
-  const Point3 n = normalized(cross(e, sub(p, u)));
+  const Vec3 n = normalized(cross(e, p - u));
   if (squaredNorm(n) == 0.0)
     return false;
-  const Point3 uq = sub(q, u);
+  const Vec3 uq = q - u;
   if (std::abs(dot(n, uq)) > eps)
     return false; // not coplanar: the planes meet in line uv only
   // In-plane components perpendicular to the edge.
-  const Point3 up = sub(p, u);
-  const Point3 p_perp = sub(up, scale(dot(up, e) / e2, e));
-  const Point3 q_perp = sub(uq, scale(dot(uq, e) / e2, e));
+  const Vec3 up = p - u;
+  const Vec3 p_perp = up - (dot(up, e) / e2) * e;
+  const Vec3 q_perp = uq - (dot(uq, e) / e2) * e;
   return dot(p_perp, q_perp) > 0.0;
 }
 
 } // namespace
 
 bool
-meshTrianglesIntersect(const Mesh& mesh, std::uint32_t i, std::uint32_t j, double eps)
+meshTrianglesIntersect(const TriangleMesh& mesh, std::uint32_t i, std::uint32_t j, double eps)
 {
   const auto& ti = mesh.triangles[i];
   const auto& tj = mesh.triangles[j];
@@ -69,31 +66,18 @@ meshTrianglesIntersect(const Mesh& mesh, std::uint32_t i, std::uint32_t j, doubl
 }
 
 SelfIntersections
-countSelfIntersections(const Mesh& mesh, double relative_tolerance, int threads,
+countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance, int threads,
                        std::size_t max_examples)
 {
   SelfIntersections result;
   const std::size_t n = mesh.triangles.size();
-  std::vector<double> areas(n, 0.0);
-  double largest = 0.0;
   const std::size_t n_points = mesh.points.size();
-  BoundingBox box;
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto& tri = mesh.triangles[t];
-    if (tri[0] >= n_points || tri[1] >= n_points || tri[2] >= n_points || tri[0] == tri[1] ||
-        tri[1] == tri[2] || tri[2] == tri[0])
-      continue;
-    for (int k = 0; k < 3; ++k)
-      box.extend(mesh.points[tri[k]]);
-    areas[t] = doubleArea(mesh, t);
-    if (std::isfinite(areas[t]))
-      largest = std::max(largest, areas[t]);
-  }
-  std::vector<std::uint32_t> valid;
-  valid.reserve(n);
-  for (std::size_t t = 0; t < n; ++t)
-    if (areas[t] > 1e-12 * largest)
-      valid.push_back(static_cast<std::uint32_t>(t));
+  Bounds box;
+  for (const auto& tri : mesh.triangles)
+    if (!isDegenerateTriangle(tri, n_points))
+      for (int k = 0; k < 3; ++k)
+        box.extend(mesh.points[tri[k]]);
+  const std::vector<std::uint32_t> valid = nonDegenerateTriangles(mesh);
   result.skipped_degenerate = n - valid.size();
   if (valid.size() < 2) {
     result.involved.assign(n, 0);
@@ -124,16 +108,12 @@ countSelfIntersections(const Mesh& mesh, double relative_tolerance, int threads,
     for (std::int64_t k = 0; k < n_valid; ++k) {
       const std::uint32_t i = valid[static_cast<std::size_t>(k)];
       const auto& t = mesh.triangles[i];
-      Point3 lo = mesh.points[t[0]], hi = mesh.points[t[0]];
-      for (int c = 1; c < 3; ++c)
-        for (int d = 0; d < 3; ++d) {
-          lo[d] = std::min(lo[d], mesh.points[t[c]][d]);
-          hi[d] = std::max(hi[d], mesh.points[t[c]][d]);
-        }
-      for (int d = 0; d < 3; ++d) {
-        lo[d] -= eps;
-        hi[d] += eps;
-      }
+      const Vec3& a = mesh.points[t[0]];
+      const Vec3& b = mesh.points[t[1]];
+      const Vec3& c = mesh.points[t[2]];
+      const Vec3 margin{eps, eps, eps};
+      const Vec3 lo = cwiseMin(cwiseMin(a, b), c) - margin;
+      const Vec3 hi = cwiseMax(cwiseMax(a, b), c) + margin;
       candidates.clear();
       bvh.overlappingTriangles(lo, hi, candidates);
       for (std::uint32_t j : candidates) {
@@ -168,5 +148,4 @@ countSelfIntersections(const Mesh& mesh, double relative_tolerance, int threads,
   return result;
 }
 
-} // namespace eval
 } // namespace pcl_simplex

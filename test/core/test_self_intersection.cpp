@@ -1,33 +1,36 @@
-#include <pcl_simplex/eval/self_intersection.h>
-#include <pcl_simplex/eval/triangle_triangle.h>
+#include <pcl_simplex/core/bvh_intersection_finder.h>
+#include <pcl_simplex/core/self_intersection.h>
+#include <pcl_simplex/core/triangle_triangle.h>
 
 #include "test_meshes.h"
 
 #include <gtest/gtest.h>
 
-using namespace pcl_simplex::eval;
+#include <algorithm>
+
+using namespace pcl_simplex;
 
 namespace {
 
-Mesh
-twoTriangles(const std::vector<Point3>& points, std::array<std::uint32_t, 3> a,
+TriangleMesh
+twoTriangles(const std::vector<Vec3>& points, std::array<std::uint32_t, 3> a,
              std::array<std::uint32_t, 3> b)
 {
-  Mesh m;
+  TriangleMesh m;
   m.points = points;
   m.triangles = {a, b};
   return m;
 }
 
 std::size_t
-pairs(const Mesh& m)
+pairs(const TriangleMesh& m)
 {
   return countSelfIntersections(m).pairs;
 }
 
 /** O(n^2) reference count with the same pair rule. */
 std::size_t
-bruteForcePairs(const Mesh& m, double eps)
+bruteForcePairs(const TriangleMesh& m, double eps)
 {
   std::size_t count = 0;
   for (std::uint32_t i = 0; i < m.triangles.size(); ++i)
@@ -40,36 +43,35 @@ bruteForcePairs(const Mesh& m, double eps)
 
 TEST(TriangleTriangle, CrossingTouchingAndDisjoint)
 {
-  const Point3 a0{{0, 0, 0}}, a1{{2, 0, 0}}, a2{{0, 2, 0}};
+  const Vec3 a0{0, 0, 0}, a1{2, 0, 0}, a2{0, 2, 0};
   const double eps = 1e-12;
   // Piercing: a vertical triangle through the interior.
-  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {{0.5, 0.5, -1}}, {{0.5, 0.5, 1}}, {{1, 1.5, 0.5}}, eps));
+  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {0.5, 0.5, -1}, {0.5, 0.5, 1}, {1, 1.5, 0.5}, eps));
   // Parallel, 0.1 above: disjoint.
-  EXPECT_FALSE(trianglesIntersect(a0, a1, a2, {{0, 0, 0.1}}, {{2, 0, 0.1}}, {{0, 2, 0.1}}, eps));
+  EXPECT_FALSE(trianglesIntersect(a0, a1, a2, {0, 0, 0.1}, {2, 0, 0.1}, {0, 2, 0.1}, eps));
   // Vertical triangle beside the hypotenuse, not reaching it.
-  EXPECT_FALSE(trianglesIntersect(a0, a1, a2, {{1.6, 1.6, -1}}, {{1.6, 1.6, 1}}, {{3, 3, 0}}, eps));
+  EXPECT_FALSE(trianglesIntersect(a0, a1, a2, {1.6, 1.6, -1}, {1.6, 1.6, 1}, {3, 3, 0}, eps));
   // Touching at a point of the edge counts (closed sets).
-  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {{1, 0, 0}}, {{1, -1, 1}}, {{1, -1, -1}}, eps));
+  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {1, 0, 0}, {1, -1, 1}, {1, -1, -1}, eps));
   // Coplanar overlap, coplanar containment, coplanar disjoint.
-  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {{1, 1, 0}}, {{3, 1, 0}}, {{1, 3, 0}}, eps));
-  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {{0.2, 0.2, 0}}, {{0.5, 0.2, 0}}, {{0.2, 0.5, 0}}, eps));
-  EXPECT_FALSE(trianglesIntersect(a0, a1, a2, {{1.1, 1.1, 0}}, {{3, 1.1, 0}}, {{1.1, 3, 0}}, eps));
+  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {1, 1, 0}, {3, 1, 0}, {1, 3, 0}, eps));
+  EXPECT_TRUE(trianglesIntersect(a0, a1, a2, {0.2, 0.2, 0}, {0.5, 0.2, 0}, {0.2, 0.5, 0}, eps));
+  EXPECT_FALSE(trianglesIntersect(a0, a1, a2, {1.1, 1.1, 0}, {3, 1.1, 0}, {1.1, 3, 0}, eps));
   // Segment tests.
-  EXPECT_TRUE(segmentIntersectsTriangle({{0.5, 0.5, 1}}, {{0.5, 0.5, -1}}, a0, a1, a2, eps));
-  EXPECT_FALSE(segmentIntersectsTriangle({{0.5, 0.5, 1}}, {{0.5, 0.5, 0.1}}, a0, a1, a2, eps));
-  EXPECT_FALSE(segmentIntersectsTriangle({{1.5, 1.5, 1}}, {{1.5, 1.5, -1}}, a0, a1, a2, eps));
-  EXPECT_TRUE(segmentIntersectsTriangle({{-1, 1, 0}}, {{1, 1, 0}}, a0, a1, a2, eps));
+  EXPECT_TRUE(segmentIntersectsTriangle({0.5, 0.5, 1}, {0.5, 0.5, -1}, a0, a1, a2, eps));
+  EXPECT_FALSE(segmentIntersectsTriangle({0.5, 0.5, 1}, {0.5, 0.5, 0.1}, a0, a1, a2, eps));
+  EXPECT_FALSE(segmentIntersectsTriangle({1.5, 1.5, 1}, {1.5, 1.5, -1}, a0, a1, a2, eps));
+  EXPECT_TRUE(segmentIntersectsTriangle({-1, 1, 0}, {1, 1, 0}, a0, a1, a2, eps));
   // Nearly parallel segment: one end within eps of the plane but outside the triangle, the
   // crossing point (45 % along) inside it.
   EXPECT_TRUE(
-      segmentIntersectsTriangle({{-0.5, 0.5, -9e-13}}, {{1.5, 0.5, 1.1e-12}}, a0, a1, a2, eps));
+      segmentIntersectsTriangle({-0.5, 0.5, -9e-13}, {1.5, 0.5, 1.1e-12}, a0, a1, a2, eps));
 }
 
 TEST(SelfIntersection, CrossingTrianglesIntersect)
 {
-  const Mesh m = twoTriangles({{{0, 0, 0}}, {{2, 0, 0}}, {{0, 2, 0}}, {{0.5, 0.5, -1}},
-                               {{0.5, 0.5, 1}}, {{1, 1.5, 0.5}}},
-                              {{0, 1, 2}}, {{3, 4, 5}});
+  const TriangleMesh m = twoTriangles({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0.5, 0.5, -1}, {0.5, 0.5, 1}, {1, 1.5, 0.5}},
+                                      {{0, 1, 2}}, {{3, 4, 5}});
   const SelfIntersections s = countSelfIntersections(m);
   EXPECT_EQ(s.pairs, 1u);
   EXPECT_EQ(s.triangles, 2u);
@@ -79,8 +81,7 @@ TEST(SelfIntersection, CrossingTrianglesIntersect)
 
 TEST(SelfIntersection, DisjointTrianglesDoNot)
 {
-  EXPECT_EQ(pairs(twoTriangles({{{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 0.5}},
-                                {{1, 0, 0.5}}, {{0, 1, 0.5}}},
+  EXPECT_EQ(pairs(twoTriangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0.5}, {1, 0, 0.5}, {0, 1, 0.5}},
                                {{0, 1, 2}}, {{3, 4, 5}})),
             0u);
 }
@@ -88,8 +89,8 @@ TEST(SelfIntersection, DisjointTrianglesDoNot)
 TEST(SelfIntersection, EdgeSharingFanIsNotAnIntersection)
 {
   // Shared edge (0, 1); opposite vertices on both sides (flat), bent (dihedral 90 degrees).
-  const std::vector<Point3> p = {{{0, 0, 0}}, {{1, 0, 0}}, {{0.5, 1, 0}}, {{0.5, -1, 0}},
-                                 {{0.5, 0, 1}}, {{0.3, 0.5, 0}}, {{0.5, 1, 1e-3}}};
+  const std::vector<Vec3> p = {{0, 0, 0},   {1, 0, 0},     {0.5, 1, 0},   {0.5, -1, 0},
+                               {0.5, 0, 1}, {0.3, 0.5, 0}, {0.5, 1, 1e-3}};
   EXPECT_EQ(pairs(twoTriangles(p, {{0, 1, 2}}, {{1, 0, 3}})), 0u); // flat
   EXPECT_EQ(pairs(twoTriangles(p, {{0, 1, 2}}, {{1, 0, 4}})), 0u); // bent
   // A thin fin: the second face folded back to 1e-3 above the first, not touching it.
@@ -100,8 +101,8 @@ TEST(SelfIntersection, EdgeSharingFanIsNotAnIntersection)
 
 TEST(SelfIntersection, VertexSharingTriangles)
 {
-  const std::vector<Point3> p = {{{0, 0, 0}}, {{2, 0, 0}}, {{0, 2, 0}},   {{-1, -1, 0}},
-                                 {{-1, -2, 0}}, {{1, 0.5, -1}}, {{1, 0.5, 1}}};
+  const std::vector<Vec3> p = {{0, 0, 0},   {2, 0, 0},     {0, 2, 0},    {-1, -1, 0},
+                               {-1, -2, 0}, {1, 0.5, -1}, {1, 0.5, 1}};
   // Fan neighbours apart from each other: only vertex 0 in common.
   EXPECT_EQ(pairs(twoTriangles(p, {{0, 1, 2}}, {{0, 3, 4}})), 0u);
   // The second triangle's opposite edge (5, 6) pierces the first triangle.
@@ -118,8 +119,8 @@ TEST(SelfIntersection, ClosedMeshesAreClean)
 TEST(SelfIntersection, OverlappingSpheresMatchBruteForce)
 {
   // Two spheres (separate vertex sets) overlapping: the BVH count equals the O(n^2) count.
-  Mesh m = test::icosphere(2, 1.0);
-  const Mesh b = test::icosphere(2, 1.0, {{0.7, 0.2, 0.1}});
+  TriangleMesh m = test::icosphere(2, 1.0);
+  const TriangleMesh b = test::icosphere(2, 1.0, {0.7, 0.2, 0.1});
   const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
   m.points.insert(m.points.end(), b.points.begin(), b.points.end());
   for (auto t : b.triangles)
@@ -134,10 +135,27 @@ TEST(SelfIntersection, OverlappingSpheresMatchBruteForce)
 TEST(SelfIntersection, PushedVertexCrossesTheOtherSide)
 {
   // Push one vertex of a sphere through the centre to the far side: its fan crosses faces there.
-  Mesh m = test::icosphere(3);
-  m.points[0] = {{-1.2 * m.points[0][0], -1.2 * m.points[0][1], -1.2 * m.points[0][2]}};
+  TriangleMesh m = test::icosphere(3);
+  m.points[0] = {-1.2 * m.points[0][0], -1.2 * m.points[0][1], -1.2 * m.points[0][2]};
   const double eps = 1e-9 * boundingBox(m).diagonal();
   const std::size_t found = pairs(m);
   EXPECT_GT(found, 0u);
   EXPECT_EQ(found, bruteForcePairs(m, eps));
+}
+
+TEST(SelfIntersection, BvhIntersectionFinderFlagsTheTrianglesOfIntersectingPairs)
+{
+  // The search untangle() is given flags exactly the triangles of countSelfIntersections()'s pairs.
+  TriangleMesh m = test::icosphere(3);
+  m.points[0] = {-1.2 * m.points[0][0], -1.2 * m.points[0][1], -1.2 * m.points[0][2]};
+  const SelfIntersections s = countSelfIntersections(m);
+  ASSERT_GT(s.triangles, 0u);
+  const std::vector<std::uint8_t> flagged = BvhIntersectionFinder(2).intersectingTriangles(m);
+  EXPECT_EQ(flagged, s.involved);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(flagged.begin(), flagged.end(), 1)), s.triangles);
+  // A clean sphere: one entry per triangle, none set.
+  const TriangleMesh clean = test::icosphere(3);
+  const std::vector<std::uint8_t> none = BvhIntersectionFinder().intersectingTriangles(clean);
+  EXPECT_EQ(none.size(), clean.triangles.size());
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
 }

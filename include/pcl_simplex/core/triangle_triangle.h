@@ -15,21 +15,19 @@
  */
 #pragma once
 
-#include <pcl_simplex/eval/mesh.h>
+#include <pcl_simplex/core/types.h>
 
 namespace pcl_simplex {
-namespace eval {
 
 /** \brief True if segment (p, q) meets triangle (a, b, c) within tolerance eps. */
 bool
-segmentIntersectsTriangle(const Point3& p, const Point3& q, const Point3& a, const Point3& b,
-                          const Point3& c, double eps);
+segmentIntersectsTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
+                          double eps);
 
 /** \brief True if triangles (a0, a1, a2) and (b0, b1, b2) meet within tolerance eps (no shared
  * vertex is assumed; see self_intersection.h for triangles that share vertices). */
 bool
-trianglesIntersect(const Point3& a0, const Point3& a1, const Point3& a2, const Point3& b0,
-                   const Point3& b1, const Point3& b2, double eps);
+trianglesIntersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                   const Vec3& b2, double eps);
 
-} // namespace eval
 } // namespace pcl_simplex
