@@ -12,6 +12,11 @@ add_executable(test_core
   core/test_outliers.cpp
   core/test_noise.cpp
   core/test_properties.cpp
+  core/test_untangle.cpp
+  core/test_meshes.cpp
+  core/test_point_triangle.cpp
+  core/test_bvh.cpp
+  core/test_self_intersection.cpp
 )
 target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
 target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -20,7 +25,7 @@ gtest_discover_tests(test_core DISCOVERY_TIMEOUT 120)
 
 if(PCL_SIMPLEX_WITH_PCL)
   # The adapter: the only test TU that pays for PCL's headers.
-  add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp pcl/test_untangle.cpp)
+  add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp)
   target_link_libraries(test_pcl_adapter PRIVATE pcl_simplex pcl_search GTest::gtest_main)
   pcl_simplex_set_warnings(test_pcl_adapter)
   gtest_discover_tests(test_pcl_adapter TEST_PREFIX "pcl." DISCOVERY_TIMEOUT 120)

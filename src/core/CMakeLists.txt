@@ -2,6 +2,7 @@ add_library(pcl_simplex_core
   simplex_mesh.cpp
   validation.cpp
   triangle_mesh.cpp
+  bounds.cpp
   builders.cpp
   triangulation.cpp
   geometry.cpp
@@ -17,6 +18,11 @@ add_library(pcl_simplex_core
   outliers.cpp
   noise.cpp
   untangle.cpp
+  point_triangle.cpp
+  triangle_triangle.cpp
+  bvh.cpp
+  self_intersection.cpp
+  bvh_intersection_finder.cpp
   topology_operators.cpp
   adaptation.cpp
 )

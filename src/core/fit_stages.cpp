@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/adaptation.h>
+#include <pcl_simplex/core/bvh_intersection_finder.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/missing_data.h>
@@ -278,10 +279,11 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
   if (fit.cancelled)
     return;
   const CleanupParams& c = fit.params.cleanup;
-  if (intersections != nullptr && c.untangle_passes > 0) {
+  if (c.untangle_passes > 0) {
+    const BvhIntersectionFinder bvh(fit.params.threads);
     UntangleParams up;
     up.passes = c.untangle_passes;
-    result.untangled = untangle(fit.mesh, *intersections, up);
+    result.untangled = untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
   }
   if (c.open_missing > 0.0 && fit.data.spacing > 0.0) {
     const double max_distance = c.open_missing * fit.data.spacing;

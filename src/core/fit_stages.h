@@ -58,7 +58,7 @@ void approach(FitContext& fit);
 void uniformLevels(FitContext& fit);
 /** Stages 3 and 4: adaptive refinement, then coarsening cycles at the budget. */
 void adaptAndRefine(FitContext& fit, ReconstructionResult& result);
-/** Stage 5: untangle (when a finder is given), then open the faces far from the data. */
+/** Stage 5: untangle (with the given finder, else the core's BVH one), then open the faces far from the data. */
 void cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
 
 /** The deformation parameters of a run. */

@@ -1,6 +1,7 @@
-// Internal to the core: the thread count of a parallel region. Every parallel loop of the core
-// names its team size with num_threads(threadCount(requested)) instead of changing the process's
-// OpenMP settings, so a fit's thread count belongs to the fit, not to the caller's program.
+/**
+ * \file parallel.h
+ * \brief Private OpenMP helpers of the core and the evaluation library (compile without OpenMP too).
+ */
 #pragma once
 
 #ifdef _OPENMP
@@ -10,14 +11,14 @@
 namespace pcl_simplex {
 namespace detail {
 
-/** Team size for a request: requested when > 0, else OpenMP's default (1 without OpenMP). */
+/** \brief Threads to use for a request of `threads` (0 = OpenMP default, 1 without OpenMP). */
 inline int
-threadCount(int requested)
+threadCount(int threads)
 {
 #ifdef _OPENMP
-  return requested > 0 ? requested : omp_get_max_threads();
+  return threads > 0 ? threads : omp_get_max_threads();
 #else
-  (void)requested;
+  (void)threads;
   return 1;
 #endif
 }

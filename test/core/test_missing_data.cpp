@@ -93,7 +93,7 @@ TEST(MissingData, LeavingOutFacesGivesAManifoldWithOneBoundaryLoop)
   const FaceProperty<std::uint8_t> away = m.addFaceProperty<std::uint8_t>("f:away", 0);
   away.vector() = away_flags;
   const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, away);
-  const TriangleMeshCheck c = checkTriangleMesh(t);
+  const TriangleMeshTopology c = checkTriangleMesh(t);
   EXPECT_GT(c.boundary_edges, 0u);
   EXPECT_EQ(c.non_manifold_edges, 0u);
   EXPECT_EQ(c.non_manifold_vertices, 0u);

@@ -204,7 +204,8 @@ struct ReconstructionInputs
   /** \brief A fixed index of all given points instead (e.g. the O(1) projection of a range image);
     *  no point is set aside then. Not owned. */
   const ClosestPointQuery* query = nullptr;
-  /** \brief Crossing-triangle search for the clean-up's untangle() (nullptr: no untangling). */
+  /** \brief Crossing-triangle search for the clean-up's untangle() (nullptr: the core's
+    *  BvhIntersectionFinder; CleanupParams::untangle_passes = 0 turns untangling off). */
   const IntersectionFinder* intersections = nullptr;
 };
 

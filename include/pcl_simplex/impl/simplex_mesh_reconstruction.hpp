@@ -2,7 +2,6 @@
 
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/flann_closest_point.h>
-#include <pcl_simplex/intersection_finder.h>
 #include <pcl_simplex/mesh_conversion.h>
 #include <pcl_simplex/search_closest_point.h>
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
@@ -85,8 +84,6 @@ SimplexMeshReconstruction<PointInT>::fit()
       inputs.progress = [this](const pcl_simplex::ProgressInfo& info) {
         return progress_(info.iteration, info.stage, info.residual);
       };
-    const std::unique_ptr<pcl_simplex::IntersectionFinder> finder = pcl_simplex::makeIntersectionFinder(params_.threads);
-    inputs.intersections = finder.get();
     result_ = pcl_simplex::reconstructSurface(points, params_, inputs);
     if (result_.removed_outliers > 0)
       PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(),

@@ -2,7 +2,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/triangulation.h>
 #include <pcl_simplex/core/validation.h>
-#include <pcl_simplex/intersection_finder.h>
+#include <pcl_simplex/core/bvh_intersection_finder.h>
 
 #include <gtest/gtest.h>
 
@@ -25,7 +25,8 @@ crossingTriangles(const SimplexMesh& m, const IntersectionFinder& finder)
 TEST(Untangle, AFittedSphereHasNoCrossingsAndIsLeftAlone)
 {
   const SimplexMesh sphere = geodesicSphere(6, 1.0);
-  const auto finder = makeIntersectionFinder();
+  const BvhIntersectionFinder bvh;
+  const IntersectionFinder* finder = &bvh;
   EXPECT_EQ(crossingTriangles(sphere, *finder), 0u);
   SimplexMesh m = sphere;
   const UntangleReport r = untangle(m, *finder);
@@ -39,7 +40,8 @@ TEST(Untangle, SmoothsAPatchPushedThroughTheOtherSideBack)
   // Push the cap around the north pole straight down through the sphere: it crosses the
   // southern hemisphere (a fold through the opposite sheet, as in a gap the fit was pulled into).
   SimplexMesh m = geodesicSphere(8, 1.0);
-  const auto finder = makeIntersectionFinder();
+  const BvhIntersectionFinder bvh;
+  const IntersectionFinder* finder = &bvh;
   for (VertexId v : m.vertices()) {
     Vec3& p = m.positions()[v.idx()];
     if (p.z > 0.9)
@@ -72,7 +74,8 @@ TEST(Untangle, SmoothsAPatchPushedThroughTheOtherSideBack)
 TEST(Untangle, RejectsParametersOutOfRange)
 {
   SimplexMesh m = geodesicSphere(3, 1.0);
-  const auto finder = makeIntersectionFinder();
+  const BvhIntersectionFinder bvh;
+  const IntersectionFinder* finder = &bvh;
   UntangleParams bad;
   bad.passes = -1;
   EXPECT_THROW(untangle(m, *finder, bad), InvalidInputError);
