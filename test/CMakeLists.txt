@@ -27,6 +27,7 @@ if(PCL_SIMPLEX_WITH_PCL)
   # The adapter: the only test TU that pays for PCL's headers.
   add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp)
   target_link_libraries(test_pcl_adapter PRIVATE pcl_simplex pcl_search GTest::gtest_main)
+  target_compile_definitions(test_pcl_adapter PRIVATE PCL_SIMPLEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   pcl_simplex_set_warnings(test_pcl_adapter)
   gtest_discover_tests(test_pcl_adapter TEST_PREFIX "pcl." DISCOVERY_TIMEOUT 120)
 

@@ -5,7 +5,7 @@
  *
  * Why not pcl::search::KdTree one point at a time: FLANN opens an OpenMP parallel region inside
  * every knnSearch call, and PCL's single-point API makes one call per query. Measured on the
- * bundled 36k-point bunny: 3.0 us and 2 futex system calls per query, more than half of the fit's
+ * bundled 36k-point scan sample: 3.0 us and 2 futex system calls per query, more than half of the fit's
  * time. One batched knnSearch per iteration pays that once and runs the queries on all cores.
  */
 #pragma once

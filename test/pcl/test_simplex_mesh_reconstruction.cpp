@@ -9,7 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <random>
+#include <regex>
 
 namespace {
 
@@ -352,4 +356,49 @@ TEST(SimplexMeshReconstruction, InitialMeshFromAPolygonMesh)
   s.reconstruct(mesh);
   EXPECT_EQ(s.getSimplexMesh().numVertices(), 12u * 16u); // 12 -> 48 -> 192
   EXPECT_FALSE(mesh.polygons.empty());
+}
+
+TEST(SimplexMeshReconstruction, DocumentedDefaultsAreTheCoresDefaults)
+{
+  // Every "(default X)" written in the adapter's header above a setter must be the value its
+  // getter returns on a new object, and that value must be the core's ReconstructionParams{}:
+  // one set of defaults, whoever runs the fit.
+  std::ifstream header(PCL_SIMPLEX_SOURCE_DIR "/include/pcl_simplex/simplex_mesh_reconstruction.h");
+  ASSERT_TRUE(header.good());
+  const std::string text((std::istreambuf_iterator<char>(header)), std::istreambuf_iterator<char>());
+  std::map<std::string, double> documented;
+  const std::regex doc(R"(\(default ([0-9.eE+-]+)\)[^\n]*\n(?:[^\n]*\n)*?\s*inline void (set\w+)\s*\()");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), doc); it != std::sregex_iterator(); ++it)
+    documented[(*it)[2]] = std::stod((*it)[1]);
+  const pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  const pcl_simplex::ReconstructionParams core;
+  const std::map<std::string, std::pair<double, double>> actual = {
+      {"setInitialVertices", {s.getInitialVertices(), core.approach.initial_vertices}},
+      {"setMaxVertices", {s.getMaxVertices(), core.max_vertices}},
+      {"setIterations", {s.getIterations(), core.dynamics.iterations}},
+      {"setAlpha", {s.getAlpha(), core.dynamics.alpha}},
+      {"setBeta", {s.getBeta(), core.dynamics.beta}},
+      {"setDamping", {s.getDamping(), core.dynamics.damping}},
+      {"setRigidity", {s.getRigidity(), core.approach.rigidity}},
+      {"setMinRigidity", {s.getMinRigidity(), core.levels.min_rigidity}},
+      {"setDistance", {s.getDistance(), core.levels.distance}},
+      {"setInitialDistance", {s.getInitialDistance(), core.approach.distance}},
+      {"setConvergence", {s.getConvergence(), core.dynamics.convergence}},
+      {"setDataAttraction", {s.getDataAttraction(), core.dynamics.data_attraction}},
+      {"setNeighbors", {s.getNeighbors(), core.data.neighbors}},
+      {"setOutlierFactor", {s.getOutlierFactor(), core.data.outlier_factor}},
+      {"setAdaptationGain", {s.getAdaptationGain(), core.adaptation.gamma}},
+      {"setAdaptEvery", {s.getAdaptEvery(), core.adaptation.every}},
+      {"setRefine", {s.getRefine(), core.refinement.threshold}},
+      {"setOpenMissing", {s.getOpenMissing(), core.cleanup.open_missing}},
+      {"setUntanglePasses", {s.getUntanglePasses(), core.cleanup.untangle_passes}},
+      {"setNumberOfThreads", {s.getNumberOfThreads(), core.threads}},
+  };
+  for (const auto& [setter, values] : actual) {
+    ASSERT_TRUE(documented.count(setter)) << setter << " has no \"(default X)\" in the header";
+    EXPECT_DOUBLE_EQ(documented[setter], values.first) << setter << ": documented vs getter";
+    EXPECT_DOUBLE_EQ(values.first, values.second) << setter << ": adapter vs core";
+  }
+  for (const auto& [setter, value] : documented)
+    EXPECT_TRUE(actual.count(setter)) << setter << " documents a default (" << value << ") this test does not check";
 }

@@ -9,11 +9,13 @@
  *   noise ratio = median over points of (RMS distance of the point's k nearest neighbours to
  *                 their least-squares plane) / (median nearest-neighbour distance)
  *
- * Measured (k = 16): the 10 merged bunny scans 0.21, a sampled torus 0.09; with Gaussian noise of
- * 0.25 / 0.5 / 1 % of the diagonal added: bunny 0.64 / 0.81 / 0.90, torus 0.50 / 0.73.
- * Best mean-of-k on those inputs (robustness sweep, Chamfer-L1): clean bunny 4 (3.55e-4 at 10,000
- * vertices; 8: 3.88e-4, 16: 5.8e-4); 0.25 % noise 16 (bunny 7.4e-4 against 8.8e-4 with 4, torus
- * 7.4e-4 against 1.7e-3); 1 % noise 32 (bunny 3.5e-3 against 4.3e-3 with 16).
+ * A clean scan or sample of a smooth surface scores about 0.1-0.25 (the neighbours depart from
+ * their plane only by the surface's curvature over a few spacings); Gaussian noise raises the
+ * ratio toward 1 as its standard deviation approaches the spacing. neighborsForNoise() maps the
+ * ratio to k: 4 on clean data (enough to average the offsets between overlapping scans, few
+ * enough to stay on curved parts), growing linearly with the noise up to 32. The measurements
+ * behind the mapping (clean and noisy scans and samples, Chamfer-L1 for k = 4 ... 32) are in the
+ * README's robustness results.
  */
 #pragma once
 
@@ -33,7 +35,7 @@ namespace pcl_simplex {
 double estimateNoiseRatio(const std::vector<Vec3>& points, int k = 16, std::size_t max_samples = 2000);
 
 /** \brief Number of nearest points the external force averages for a noise ratio: 4 up to 0.25,
-  *  then 4 + 40 (ratio - 0.25), rounded, at most 32 (fitted to the measurements above).
+  *  then 4 + 40 (ratio - 0.25), rounded, at most 32 (fitted to the measurements in the README).
   *  A non-finite or negative ratio gives 4. */
 int neighborsForNoise(double ratio);
 

@@ -2,7 +2,7 @@
  * \file untangle.h
  * \brief Removing self-intersections after a fit.
  *
- * Where a closed mesh is pulled into a gap narrower than its faces (under the bunny's ears),
+ * Where a closed mesh is pulled into a gap narrower than its faces (between parts that nearly touch),
  * opposite sheets can meet and cross; the result is a small crumpled patch of a few faces.
  * untangle() finds the crossing triangles of the output triangulation (TriangulationMode::FaceFan),
  * releases the simplex vertices of their faces and a few rings around them, and flattens that
