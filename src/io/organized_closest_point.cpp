@@ -3,6 +3,7 @@
 #include <pcl_simplex/core/errors.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -79,6 +80,36 @@ clampIndex(double t, int n)
  * row_lb(kr): lower bound on the distance to the samples of the rows outside [r0 - kr, r0 + kr]
  * (infinity when there are none); col_lb(kc) likewise for columns. global_lb bounds every sample.
  */
+/** The k nearest samples seen so far, nearest first (k <= ORGANIZED_MAX_NEIGHBORS). */
+class NearestSamples
+{
+public:
+  NearestSamples(std::size_t k, double max_distance, Vec3* out) : k_(k), max2_(max_distance * max_distance), out_(out) {}
+  /** Squared distance a sample must not exceed to enter: max_distance^2 until k are held. */
+  double bound2() const { return count_ < k_ ? max2_ : d2_[k_ - 1]; }
+  bool full() const { return count_ == k_; }
+  std::size_t count() const { return count_; }
+  void offer(double d2, const Vec3& p) // d2 is NaN for a void: never <= bound2()
+  {
+    if (!(d2 <= bound2()))
+      return;
+    std::size_t i = count_ < k_ ? count_++ : k_ - 1;
+    for (; i > 0 && d2_[i - 1] > d2; --i) {
+      d2_[i] = d2_[i - 1];
+      out_[i] = out_[i - 1];
+    }
+    d2_[i] = d2;
+    out_[i] = p;
+  }
+
+private:
+  std::size_t k_;
+  double max2_;
+  Vec3* out_;
+  std::size_t count_ = 0;
+  std::array<double, ORGANIZED_MAX_NEIGHBORS> d2_{};
+};
+
 template <class RowBound, class ColBound>
 OrganizedSearchResult
 ringSearch(const OrganizedGrid& g,
@@ -87,15 +118,13 @@ ringSearch(const OrganizedGrid& g,
            int c0,
            int cap,
            const Vec3& q,
-           double max_distance,
            double global_lb,
            const RowBound& row_lb,
            const ColBound& col_lb,
-           Vec3& point)
+           double max_distance,
+           NearestSamples& best)
 {
   OrganizedSearchResult result;
-  double best2 = max_distance * max_distance;
-  bool found = false;
   const int rows = g.rows;
   const int cols = g.cols;
   const Vec3* pts = g.points.data();
@@ -105,12 +134,7 @@ ringSearch(const OrganizedGrid& g,
     const Vec3& p = pts[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) +
                         static_cast<std::size_t>(c)];
     const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
-    const double d2 = dx * dx + dy * dy + dz * dz; // NaN for a void: never <= best2
-    if (d2 <= best2) {
-      best2 = d2;
-      point = p;
-      found = true;
-    }
+    best.offer(dx * dx + dy * dy + dz * dz, p);
   };
   // Visits row r over the column window of half-width kc.
   auto visitRow = [&](int r, int kc) {
@@ -145,7 +169,8 @@ ringSearch(const OrganizedGrid& g,
     const double lr = row_lb(kr);
     const double lc = col_lb(kc);
     const double lb = std::max(std::min(lr, lc), global_lb);
-    if (found && best2 <= lb * lb) {
+    const bool found = best.count() > 0;
+    if (best.full() && best.bound2() <= lb * lb) {
       result.status = OrganizedSearchStatus::EXACT_FOUND;
       return result;
     }
@@ -232,13 +257,35 @@ OrganizedGridClosestPoint::OrganizedGridClosestPoint(OrganizedGrid grid, const c
 bool
 OrganizedGridClosestPoint::closest(const Vec3& query, double max_distance, Vec3& point) const
 {
-  Vec3 p;
-  const OrganizedSearchResult r = search(query, max_distance, p);
+  return nearest(query, 1, max_distance, &point) == 1;
+}
+
+std::size_t
+OrganizedGridClosestPoint::nearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points) const
+{
+  if (k == 0)
+    return 0;
+  if (k > ORGANIZED_MAX_NEIGHBORS)
+    throw InvalidInputError("organized closest point: k = " + std::to_string(k) + ", expected at most " +
+                            std::to_string(ORGANIZED_MAX_NEIGHBORS));
+  std::size_t count = 0;
+  const OrganizedSearchResult r = searchNearest(query, k, max_distance, points, count);
   if (!r.exact() && fallback_)
-    return fallback_->closest(query, max_distance, point);
-  if (r.found())
-    point = p;
-  return r.found();
+    return fallback_->nearest(query, k, max_distance, points);
+  return count;
+}
+
+std::size_t
+OrganizedGridClosestPoint::maxNeighbors() const
+{
+  return fallback_ ? std::min(ORGANIZED_MAX_NEIGHBORS, fallback_->maxNeighbors()) : ORGANIZED_MAX_NEIGHBORS;
+}
+
+OrganizedSearchResult
+OrganizedGridClosestPoint::search(const Vec3& query, double max_distance, Vec3& point) const
+{
+  std::size_t count = 0;
+  return searchNearest(query, 1, max_distance, &point, count);
 }
 
 void
@@ -379,8 +426,10 @@ CylindricalGridClosestPoint::CylindricalGridClosestPoint(OrganizedGrid grid,
 }
 
 OrganizedSearchResult
-CylindricalGridClosestPoint::search(const Vec3& q, double max_distance, Vec3& point) const
+CylindricalGridClosestPoint::searchNearest(const Vec3& q, std::size_t k, double max_distance, Vec3* points,
+                                           std::size_t& count) const
 {
+  count = 0;
   OrganizedSearchResult none;
   if (!(max_distance > 0.0) || !isFinite(q))
     return none;
@@ -455,8 +504,11 @@ CylindricalGridClosestPoint::search(const Vec3& q, double max_distance, Vec3& po
     const double lb = ang >= 0.5 * kPi ? rho : rho * std::sin(ang);
     return std::max(0.0, lb - dev_angle_);
   };
-  return ringSearch(grid_, p.wrap, r0, c0, max_radius_, q, max_distance, global_lb, row_lb, col_lb,
-                    point);
+  NearestSamples best(k, max_distance, points);
+  const OrganizedSearchResult r = ringSearch(grid_, p.wrap, r0, c0, max_radius_, q, global_lb, row_lb, col_lb,
+                                             max_distance, best);
+  count = best.count();
+  return r;
 }
 
 std::unique_ptr<CylindricalGridClosestPoint>
@@ -590,8 +642,10 @@ PinholeGridClosestPoint::PinholeGridClosestPoint(OrganizedGrid grid,
 }
 
 OrganizedSearchResult
-PinholeGridClosestPoint::search(const Vec3& q, double max_distance, Vec3& point) const
+PinholeGridClosestPoint::searchNearest(const Vec3& q, std::size_t k, double max_distance, Vec3* points,
+                                       std::size_t& count) const
 {
+  count = 0;
   OrganizedSearchResult none;
   if (!(max_distance > 0.0) || !isFinite(q))
     return none;
@@ -638,8 +692,11 @@ PinholeGridClosestPoint::search(const Vec3& q, double max_distance, Vec3& point)
       lb = std::min(lb, plane_lb(k_.fx, k_.cx, dev_u_, c0 - kc - 1, false, q.x));
     return lb;
   };
-  return ringSearch(grid_, false, r0, c0, max_radius_, q, max_distance, global_lb, row_lb, col_lb,
-                    point);
+  NearestSamples best(k, max_distance, points);
+  const OrganizedSearchResult r = ringSearch(grid_, false, r0, c0, max_radius_, q, global_lb, row_lb, col_lb,
+                                             max_distance, best);
+  count = best.count();
+  return r;
 }
 
 } // namespace io

@@ -280,6 +280,44 @@ expectExactAnswersAreExact(const OrganizedGridClosestPoint& org, const BruteForc
   EXPECT_GT(exact, n / 4);
 }
 
+/** The k nearest of an exact organized search equal the brute-force k nearest (by distance), and
+  * the fallback makes every answer exact. */
+void
+expectNearestKAgree(OrganizedGridClosestPoint& org, const std::vector<Vec3>& valid, const std::vector<Vec3>& queries,
+                    double D)
+{
+  auto bf = std::make_shared<BruteForceClosestPoint>(valid);
+  for (const std::size_t k : {std::size_t(4), std::size_t(16)}) {
+    SCOPED_TRACE(k);
+    std::vector<Vec3> po(k), pb(k), ps(k);
+    int exact = 0, with_fallback = 0;
+    for (const Vec3& q : queries) {
+      const std::size_t nb = bf->nearest(q, k, D, pb.data());
+      std::size_t ns = 0;
+      const OrganizedSearchResult r = org.searchNearest(q, k, D, ps.data(), ns);
+      for (std::size_t j = 0; j + 1 < ns; ++j)
+        ASSERT_LE(pcl_simplex::norm(ps[j] - q), pcl_simplex::norm(ps[j + 1] - q)) << "not nearest first";
+      if (r.exact()) {
+        ++exact;
+        ASSERT_EQ(ns, nb);
+        for (std::size_t j = 0; j < nb; ++j)
+          ASSERT_NEAR(pcl_simplex::norm(ps[j] - q), pcl_simplex::norm(pb[j] - q), 1e-12);
+      }
+      org.setFallback(bf);
+      const std::size_t no = org.nearest(q, k, D, po.data());
+      org.setFallback(nullptr);
+      ASSERT_EQ(no, nb);
+      for (std::size_t j = 0; j < nb; ++j)
+        ASSERT_NEAR(pcl_simplex::norm(po[j] - q), pcl_simplex::norm(pb[j] - q), 1e-12);
+      ++with_fallback;
+    }
+    // The 7 x 7 window proves 4 nearest for most queries near the surface, 16 for fewer.
+    std::printf("[   info   ] k = %zu: %d / %zu exact within the window\n", k, exact, queries.size());
+    EXPECT_GT(exact, static_cast<int>(queries.size()) * (k == 4 ? 3 : 1) / 4);
+    EXPECT_EQ(with_fallback, static_cast<int>(queries.size()));
+  }
+}
+
 std::string
 dataFile(const std::string& rel)
 {
@@ -332,6 +370,24 @@ TEST(OrganizedClosestPoint, CylinderExactAnswersAreAlwaysExact)
     // Box around the cylinder (axis along (1,1,1) through (0.02,-0.01,0.3), height +-0.1).
     expectExactAnswersAreExact(org, bf, {-0.2, -0.23, 0.08}, {0.24, 0.21, 0.52}, 11);
   }
+}
+
+TEST(OrganizedClosestPoint, NearestKAgreesWithBruteForce)
+{
+  // The external force averages the k nearest samples: the organized query must find the same
+  // k as any other index (the proof now bounds the k-th best), on both sensor models.
+  const CylinderData d = makeCylinder(200, 300, 300, 0.05, 0.08, 5);
+  CylindricalGridClosestPoint cyl(d.grid, d.proj);
+  const std::vector<Vec3> cvalid = validOf(d.grid);
+  expectNearestKAgree(cyl, cvalid, nearQueries(cvalid, 0.01, 400, 6), 0.01);
+  const PinholeIntrinsics k = camera(1.0);
+  const OrganizedGrid g = makePinholeImage(120, 160, k, &hitSphere, 0.03, 7);
+  PinholeGridClosestPoint pin(g, k);
+  const std::vector<Vec3> pvalid = validOf(g);
+  expectNearestKAgree(pin, pvalid, nearQueries(pvalid, 0.015, 400, 8), 0.015);
+  std::vector<Vec3> out(65);
+  EXPECT_THROW(pin.nearest(pvalid[0], 65, 0.1, out.data()), InvalidInputError);
+  EXPECT_EQ(pin.maxNeighbors(), pcl_simplex::io::ORGANIZED_MAX_NEIGHBORS);
 }
 
 TEST(OrganizedClosestPoint, CylinderWithFallbackIsExact)

@@ -18,9 +18,10 @@
  * the camera centre for the pinhole. The distance from the query to the nearest surface of the
  * rows (columns) not yet scanned is therefore a lower bound LB on the distance to any sample
  * outside the window; LB is also raised to the distance from the query to the bounding range
- * of all samples (height/radius range, or bounding box). The search stops
- *  - *exactly* when the best sample found is not farther than LB (it is the true nearest), or
- *    when LB > max_distance (no sample lies within max_distance: the answer is "none");
+ * of all samples (height/radius range, or bounding box). For the k nearest samples (the fit's
+ * target averages k of them), the search stops
+ *  - *exactly* when k samples are held and the k-th is not farther than LB (they are the true k
+ *    nearest), or when LB > max_distance (no other sample lies within max_distance);
  *  - *approximately* when the window reaches the cap (getMaxWindowRadius(), default 3, i.e. at
  *    most 7 x 7 = 49 cells) before either happens. The window grows along the axis whose bound
  *    is the smaller one, so its extent follows max_distance / (local cell size) per axis.
@@ -131,6 +132,8 @@ struct OrganizedSearchResult
 constexpr int ORGANIZED_MAX_WINDOW_RADIUS_LIMIT = 16;
 /** \brief Default window radius: at most 7 x 7 cells per query. */
 constexpr int ORGANIZED_DEFAULT_WINDOW_RADIUS = 3;
+/** \brief Largest k of nearest() (the fit's target averages at most 64 points). */
+constexpr std::size_t ORGANIZED_MAX_NEIGHBORS = 64;
 
 /** \brief Common part of the organized queries: grid, window cap, optional fallback. */
 class OrganizedGridClosestPoint : public ClosestPointQuery
@@ -138,11 +141,19 @@ class OrganizedGridClosestPoint : public ClosestPointQuery
 public:
   ~OrganizedGridClosestPoint() override = default;
 
-  /** \brief Closest sample within max_distance: search(); if its answer is approximate and a
-   * fallback is set, the fallback's answer. Never returns a void or a sample farther than
-   * max_distance. */
+  /** \brief Closest sample within max_distance: nearest() with k = 1. */
   bool
   closest(const Vec3& query, double max_distance, Vec3& point) const override;
+
+  /** \brief The k nearest samples within max_distance, nearest first: searchNearest(); if its
+   * answer is approximate and a fallback is set, the fallback's answer. Never returns a void or a
+   * sample farther than max_distance. k <= ORGANIZED_MAX_NEIGHBORS. */
+  std::size_t
+  nearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points) const override;
+
+  /** \brief ORGANIZED_MAX_NEIGHBORS, or less if the fallback supports less. */
+  std::size_t
+  maxNeighbors() const override;
 
   /** \brief Number of valid (non-void) samples. */
   std::size_t
@@ -151,12 +162,20 @@ public:
     return valid_count_;
   }
 
-  /** \brief The windowed search alone (no fallback), with its status.
+  /** \brief The windowed search alone (no fallback), with its status, for the k nearest samples:
+   * EXACT_FOUND when they are proven to be the k nearest within max_distance (or all of those, if
+   * fewer), the window's best otherwise.
    * \param[in] query the query position (a non-finite query gives EXACT_NONE)
+   * \param[in] k 1 to ORGANIZED_MAX_NEIGHBORS
    * \param[in] max_distance search radius (not > 0 gives EXACT_NONE)
-   * \param[out] point the sample found, when status is *_FOUND */
+   * \param[out] points room for k samples, nearest first \param[out] count how many were found */
   virtual OrganizedSearchResult
-  search(const Vec3& query, double max_distance, Vec3& point) const = 0;
+  searchNearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points, std::size_t& count) const = 0;
+
+  /** \brief searchNearest() with k = 1.
+   * \param[out] point the sample found, when status is *_FOUND */
+  OrganizedSearchResult
+  search(const Vec3& query, double max_distance, Vec3& point) const;
 
   /** \brief Window cap: at most (2 radius + 1)^2 cells per query.
    * \throw InvalidInputError unless 0 <= radius <= ORGANIZED_MAX_WINDOW_RADIUS_LIMIT */
@@ -248,7 +267,8 @@ public:
                               double tolerance = 0.5);
 
   OrganizedSearchResult
-  search(const Vec3& query, double max_distance, Vec3& point) const override;
+  searchNearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points,
+                std::size_t& count) const override;
 
   /** \brief The projection. */
   const CylindricalProjection&
@@ -325,7 +345,8 @@ public:
                           double tolerance = 0.5);
 
   OrganizedSearchResult
-  search(const Vec3& query, double max_distance, Vec3& point) const override;
+  searchNearest(const Vec3& query, std::size_t k, double max_distance, Vec3* points,
+                std::size_t& count) const override;
 
   /** \brief The intrinsics. */
   const PinholeIntrinsics&
