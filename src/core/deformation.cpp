@@ -200,6 +200,16 @@ Deformer::updateTargets(double radius)
 {
   const auto& pos = mesh_.positions();
   const std::size_t n = mesh_.vertexCapacity();
+  if (normal_line_ != nullptr) {
+    target_.resize(n);
+    found_.assign(n, 0);
+    normal_line_->targetsAlongNormals(pos.data(), geometry_.normal.data(), n, radius, target_.data(), found_.data(),
+                                      threads_);
+    for (std::size_t v = 0; v < n; ++v)
+      if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+        found_[v] = 0;
+    return;
+  }
   const std::size_t k = static_cast<std::size_t>(params_.neighbors);
   const bool fresh = targets_revision_ != mesh_.revision() || queried_at_.size() != n || radius != targets_radius_ ||
                      params_.neighbors != targets_k_;
@@ -252,12 +262,12 @@ Deformer::step()
     computeTargetCurvature();
   const auto& pos = mesh_.positions();
   const double keep = 1.0 - params_.damping;
-  const bool use_data = data_ != nullptr && params_.beta > 0.0 && params_.distance > 0.0;
+  const bool use_data = (data_ != nullptr || normal_line_ != nullptr) && params_.beta > 0.0 && params_.distance > 0.0;
   const double D = params_.distance;
   const double search_radius = params_.cutoff * D;
   if (use_data)
     updateTargets(search_radius);
-  const bool use_reverse = use_data && data_points_ != nullptr && params_.data_attraction > 0.0;
+  const bool use_reverse = use_data && data_points_ != nullptr && !data_points_->empty() && params_.data_attraction > 0.0;
   if (use_reverse)
     computeReverseAttraction();
   ++steps_;

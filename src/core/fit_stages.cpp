@@ -148,6 +148,7 @@ deform(FitContext& fit, const Run& run, int max_iterations)
   Deformer deformer(fit.mesh);
   deformer.setParams(deformationParams(fit, run));
   deformer.setData(fit.data.query);
+  deformer.setNormalLineData(fit.normal_line);
   deformer.setDataPoints(&fit.data.points);
   const AdaptationParams& adapt = fit.params.adaptation;
   const bool adapting = run.adaptive && adapt.gamma > 0.0;

@@ -40,6 +40,7 @@ struct FitContext
   const FitData& data;
   const ReconstructionParams& params;
   const ProgressCallback& progress;
+  const NormalLineQuery* normal_line = nullptr; ///< image targets instead of the nearest points
   int levels = 1;                 ///< uniform levels (level 0 is the initial mesh)
   std::size_t budget = 0;         ///< vertex budget
   double initial_face_area = 0.0; ///< mean surface-face area of the initial mesh: the refinement unit

@@ -116,6 +116,7 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   const detail::FitData data = detail::prepareData(input_points, params, inputs, result);
   result.mesh = inputs.initial != nullptr ? *inputs.initial : enclosingSphere(data.points, params.approach.initial_vertices);
   detail::FitContext fit(result.mesh, data, params, inputs.progress);
+  fit.normal_line = inputs.normal_line;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;
   result.point_spacing = data.spacing;

@@ -699,3 +699,52 @@ TEST(Forces, ShapeMemoryHoldsItsShapeExactly)
     moved = std::max(moved, norm(m.position(v) - start[v.idx()]));
   EXPECT_LT(moved, 1e-9);
 }
+
+namespace {
+
+/** The targets of an image of a sphere of radius R: where each normal line crosses the sphere. */
+class SphereAlongNormals : public NormalLineQuery
+{
+public:
+  explicit SphereAlongNormals(double R) : R_(R) {}
+  void targetsAlongNormals(const Vec3* p, const Vec3* n, std::size_t count, double max_distance, Vec3* targets,
+                           std::uint8_t* found, int) const override
+  {
+    for (std::size_t i = 0; i < count; ++i) {
+      // |p + t n| = R: t^2 + 2 (p.n) t + |p|^2 - R^2 = 0, the root nearest to 0.
+      const double b = dot(p[i], n[i]), c = squaredNorm(p[i]) - R_ * R_, disc = b * b - c;
+      found[i] = 0;
+      if (disc < 0.0 || squaredNorm(n[i]) == 0.0)
+        continue;
+      const double t1 = -b - std::sqrt(disc), t2 = -b + std::sqrt(disc);
+      const double t = std::abs(t1) < std::abs(t2) ? t1 : t2;
+      if (std::abs(t) <= max_distance) {
+        targets[i] = p[i] + t * n[i];
+        found[i] = 1;
+      }
+    }
+  }
+
+private:
+  double R_;
+};
+
+} // namespace
+
+TEST(Deformation, ConvergesOntoTargetsAlongTheNormals)
+{
+  // The image force's interface: targets on the normal lines instead of nearest points.
+  const double R = 1.2;
+  const SphereAlongNormals image(R);
+  SimplexMesh m = geodesicSphere(5, 1.6);
+  Deformer d(m);
+  DeformationParams p;
+  p.distance = 0.5;
+  d.setParams(p);
+  d.setNormalLineData(&image);
+  run(d, 150);
+  double worst = 0.0;
+  for (VertexId v : m.vertices())
+    worst = std::max(worst, std::abs(norm(m.position(v)) - R));
+  EXPECT_LT(worst, 1e-3 * R);
+}

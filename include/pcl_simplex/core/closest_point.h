@@ -45,6 +45,21 @@ public:
                     int threads = 0) const;
 };
 
+/** \brief External-force targets searched along each vertex's normal line (images: the nearest
+  *  iso-value crossing or edge along the normal, in O(1) per vertex on a voxel grid), used by the
+  *  Deformer instead of the nearest data points when set. Implementations are const and
+  *  thread-safe. */
+class NormalLineQuery
+{
+public:
+  virtual ~NormalLineQuery() = default;
+  /** \brief For n vertices at positions with unit normals: the target on the line
+    *  position + t normal, |t| <= max_distance (found[i] = 1), or found[i] = 0.
+    * \param[in] threads OpenMP threads, 0 = OpenMP's default */
+  virtual void targetsAlongNormals(const Vec3* positions, const Vec3* normals, std::size_t n, double max_distance,
+                                   Vec3* targets, std::uint8_t* found, int threads = 0) const = 0;
+};
+
 /** \brief Scratch storage of nearestMeanBatch() (reused between calls to avoid allocations). */
 struct NearestScratch
 {

@@ -8,7 +8,8 @@
  *   F_ext = G(|PM| / D) ((PM . n) n),  M the target of P,  G = 1 on [0,1], exp(-8 (x-1)^2) above
  *
  * The target M is the closest data point (k = 1, the paper) or the mean of the k nearest data
- * points within cutoff x D (DeformationParams::neighbors), whatever index answers the queries.
+ * points within cutoff x D (DeformationParams::neighbors), whatever index answers the queries; on
+ * images, the target found along the vertex's normal line (setNormalLineData()).
  *
  * phi* follows the shape constraint: normal discontinuity (phi* = phi, no normal force), normal
  * continuity (phi* = 0), mean-curvature continuity with rigidity s (H* = mean of H over rings 1..s,
@@ -125,6 +126,13 @@ public:
     data_ = data;
     targets_revision_ = 0;
   }
+  /** \brief Targets along the normals instead of the nearest data points (images), or nullptr.
+    *  Not owned. Queried for every vertex at every step (the normals turn as the mesh moves). */
+  void setNormalLineData(const NormalLineQuery* data)
+  {
+    normal_line_ = data;
+    targets_revision_ = 0;
+  }
   /** \brief Data points for the reverse attraction (DeformationParams::data_attraction). Not owned. */
   void setDataPoints(const std::vector<Vec3>* points)
   {
@@ -155,6 +163,7 @@ private:
   SolverState state_;
   DeformationParams params_;
   const ClosestPointQuery* data_ = nullptr;
+  const NormalLineQuery* normal_line_ = nullptr;
   const std::vector<Vec3>* data_points_ = nullptr;
   int threads_ = 1;
   // Caches of connectivity, valid while mesh_.revision() equals their stamp.

@@ -204,6 +204,10 @@ struct ReconstructionInputs
   /** \brief A fixed index of all given points instead (e.g. the O(1) projection of a range image);
     *  no point is set aside then. Not owned. */
   const ClosestPointQuery* query = nullptr;
+  /** \brief Targets along the vertex normals (volume images) instead of the nearest points; the
+    *  points then stand for the surface in everything else (bounds, spacing, vertex budget,
+    *  data-to-mesh pull, opening), e.g. voxel-edge crossings of the iso-value. Not owned. */
+  const NormalLineQuery* normal_line = nullptr;
   /** \brief Crossing-triangle search for the clean-up's untangle() (nullptr: the core's
     *  BvhIntersectionFinder; CleanupParams::untangle_passes = 0 turns untangling off). */
   const IntersectionFinder* intersections = nullptr;
