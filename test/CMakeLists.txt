@@ -12,6 +12,7 @@ add_executable(test_core
   core/test_outliers.cpp
   core/test_noise.cpp
   core/test_properties.cpp
+  core/test_envelope.cpp
   core/test_untangle.cpp
   core/test_meshes.cpp
   core/test_point_triangle.cpp

@@ -13,6 +13,8 @@ add_library(pcl_simplex_core
   subdivision.cpp
   reconstruction.cpp
   fit_stages.cpp
+  envelope.cpp
+  voxel_grid.cpp
   rtree_closest_point.cpp
   missing_data.cpp
   outliers.cpp

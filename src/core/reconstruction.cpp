@@ -42,6 +42,7 @@ ReconstructionParams::validate() const
   requireInRange(dynamics.convergence, 0.0, 1.0, true, "convergence");
   requireInRange(dynamics.attraction_max_edge, 0.0, 1e6, false, "attraction max edge");
   requireIntInRange(approach.initial_vertices, 20, 5000000, "initial vertices");
+  approach.envelope.validate();
   requireIntInRange(approach.rigidity, 1, 64, "rigidity");
   requireIntInRange(levels.min_rigidity, 1, approach.rigidity, "min rigidity");
   requireInRange(levels.distance, 0.0, 1.0, true, "distance");
@@ -93,6 +94,39 @@ enclosingSphere(const std::vector<Vec3>& points, int vertices)
   return geodesicSphere(n, 1.05 * radius, c);
 }
 
+namespace {
+
+/** The given mesh, else the envelope of the data (when asked for and it encloses a volume), else
+  * the enclosing sphere. */
+SimplexMesh
+initialMesh(const detail::FitData& data, const ReconstructionParams& params, const ReconstructionInputs& inputs,
+            ReconstructionResult& result)
+{
+  if (inputs.initial != nullptr)
+    return *inputs.initial;
+  if (params.approach.start == InitialShape::Envelope) {
+    EnvelopeParams ep = params.approach.envelope;
+    ep.vertices = std::max(20, std::min(ep.vertices, params.max_vertices / 2));
+    ep.threads = params.threads;
+    result.envelope = buildEnvelope(data.points, data.spacing, ep);
+    if (result.envelope.ok && result.envelope.mesh.numVertices() <= static_cast<std::size_t>(params.max_vertices)) {
+      result.start = InitialShape::Envelope;
+      SimplexMesh mesh = std::move(result.envelope.mesh);
+      result.envelope.mesh = SimplexMesh();
+      return mesh;
+    }
+    if (result.envelope.ok)
+      result.envelope.reason = "the envelope keeps " + std::to_string(result.envelope.mesh.numVertices()) +
+                               " vertices to hold its topology, above max vertices";
+    result.envelope.ok = false;
+    result.envelope.mesh = SimplexMesh();
+  }
+  result.start = InitialShape::Sphere;
+  return enclosingSphere(data.points, params.approach.initial_vertices);
+}
+
+} // namespace
+
 ReconstructionResult
 reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionParams& params,
                    const ReconstructionInputs& inputs)
@@ -114,7 +148,7 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
 
   ReconstructionResult result;
   const detail::FitData data = detail::prepareData(input_points, params, inputs, result);
-  result.mesh = inputs.initial != nullptr ? *inputs.initial : enclosingSphere(data.points, params.approach.initial_vertices);
+  result.mesh = initialMesh(data, params, inputs, result);
   detail::FitContext fit(result.mesh, data, params, inputs.progress);
   fit.normal_line = inputs.normal_line;
   result.levels = fit.levels;

@@ -5,8 +5,9 @@
  * reconstructSurface() runs, in order:
  *  0. **data preparation**: isolated points are set aside (outliers.h), the noise ratio chooses
  *     how many nearest points the external force averages (noise.h), the points are indexed;
- *  1. **approach** (stage 1): a coarse sphere (or the given initial mesh) deforms rigidly toward
- *     the data with a large attraction distance D, for a smooth, stable approach;
+ *  1. **approach** (stage 1): the initial mesh (the envelope of the data, which has its genus, or a
+ *     sphere, or the given mesh) deforms rigidly toward the data with a large attraction
+ *     distance D, for a smooth, stable approach;
  *  2. **uniform levels** (stage 2): the mesh is refined 1-to-4 while four times its vertices stay
  *     within half the vertex budget; at every level the rigidity falls toward its minimum and D
  *     toward its final value, and the metric parameters adapt to the curvature (§4.1);
@@ -26,6 +27,7 @@
 #include <pcl_simplex/core/bounds.h>
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/deformation.h>
+#include <pcl_simplex/core/envelope.h>
 #include <pcl_simplex/core/simplex_mesh.h>
 #include <pcl_simplex/core/untangle.h>
 
@@ -74,9 +76,20 @@ struct DynamicsParams
   double attraction_max_edge = 5.0;
 };
 
+/** \brief What the fit starts from when no initial mesh is given. */
+enum class InitialShape
+{
+  Envelope, ///< the envelope of the data (envelope.h): its genus; a sphere when the data encloses no volume
+  Sphere    ///< a geodesic sphere enclosing the data (genus 0)
+};
+
 /** \brief Stage 1: the rigid approach from the initial mesh. */
 struct ApproachParams
 {
+  /** \brief The initial mesh when none is given. */
+  InitialShape start = InitialShape::Envelope;
+  /** \brief How the envelope is built (its vertex count is capped at max_vertices / 2). */
+  EnvelopeParams envelope;
   /** \brief Vertices of the initial geodesic sphere (rounded to 20 n^2), 20 to max_vertices. */
   int initial_vertices = 500;
   /** \brief Rigidity (rings of the mean-curvature neighbourhood) of the approach, 1 to 64. */
@@ -235,6 +248,10 @@ struct ReconstructionResult
   int neighbors = 0;         ///< k of the target estimate used
   std::size_t num_omitted_faces = 0;
   UntangleReport untangled;  ///< self-intersections before and after untangle()
+  /** \brief The initial shape used (a sphere when the envelope failed or was not asked for). */
+  InitialShape start = InitialShape::Sphere;
+  /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
+  Envelope envelope;
   /** \brief The "f:omitted" property of mesh (an invalid handle when the surface is kept closed). */
   FaceProperty<std::uint8_t> omittedFaces() const { return mesh.getFaceProperty<std::uint8_t>("f:omitted"); }
 };
