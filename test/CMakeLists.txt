@@ -17,6 +17,14 @@ target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pcl_simplex_set_warnings(test_core)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 120)
 
+# The tools' command-line layer: option table, output paths, clean-up on interruption (PCL-free).
+if(PCL_SIMPLEX_BUILD_TOOLS)
+  add_executable(test_tool_options tools/test_tool_options.cpp)
+  target_link_libraries(test_tool_options PRIVATE pcl_simplex_tool_cli GTest::gtest_main)
+  pcl_simplex_set_warnings(test_tool_options)
+  gtest_discover_tests(test_tool_options TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
+endif()
+
 if(PCL_SIMPLEX_WITH_PCL)
   # The adapter: the only test TU that pays for PCL's headers.
   add_executable(test_pcl_adapter pcl/test_simplex_mesh_reconstruction.cpp pcl/test_untangle.cpp)

@@ -1,3 +1,10 @@
+# Command-line layer of every tool (PCL-free): the option table (help, strict parsing, ranges),
+# output-path checks, clean-up on SIGINT/SIGTERM. number_parsing.h is src/io's strict parser.
+add_library(pcl_simplex_tool_cli STATIC options.cpp tool_paths.cpp interrupt.cpp)
+target_include_directories(pcl_simplex_tool_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+pcl_simplex_set_warnings(pcl_simplex_tool_cli)
+
 # Core-only demo: prints the geometry statistics of a geodesic sphere.
 add_executable(pcl_simplex_sphere_info pcl_simplex_sphere_info.cpp)
 target_link_libraries(pcl_simplex_sphere_info PRIVATE pcl_simplex_core)
