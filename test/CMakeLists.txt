@@ -42,6 +42,12 @@ if(PCL_SIMPLEX_WITH_PCL)
     add_dependencies(test_reconstruct_tool pcl_simplex_reconstruct)
     pcl_simplex_set_warnings(test_reconstruct_tool)
     gtest_discover_tests(test_reconstruct_tool TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
+
+    # The shared loaders and writer of the tools (tools/tool_io).
+    add_executable(test_tool_io tools/test_tool_io.cpp)
+    target_link_libraries(test_tool_io PRIVATE pcl_simplex_tool_io GTest::gtest_main)
+    pcl_simplex_set_warnings(test_tool_io)
+    gtest_discover_tests(test_tool_io TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
   endif()
 endif()
 

@@ -12,9 +12,10 @@ pcl_simplex_set_warnings(pcl_simplex_sphere_info)
 install(TARGETS pcl_simplex_sphere_info EXPORT pcl_simplexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(PCL_SIMPLEX_WITH_PCL)
-  # Shared tool helpers (PCL io; compiled once).
+  # Shared tool helpers (PCL io; compiled once): the guarded cloud and mesh loaders (coordinates of
+  # any numeric type through eval::pointsFromCloud), atomic mesh writing, pcl::console arguments.
   add_library(pcl_simplex_tool_io STATIC tool_io.cpp)
-  target_link_libraries(pcl_simplex_tool_io PUBLIC pcl_common pcl_io)
+  target_link_libraries(pcl_simplex_tool_io PUBLIC pcl_simplex_tool_cli pcl_simplex_eval_io pcl_common pcl_io)
   target_include_directories(pcl_simplex_tool_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   pcl_simplex_set_warnings(pcl_simplex_tool_io)
 
