@@ -1,16 +1,17 @@
 /** \file pcl_simplex_reconstruct.cpp
  *  \brief Reconstruct a closed surface from a point cloud (no normals needed) with a deformable
  *         simplex mesh; pcl_tools style. */
-#include "io_tool_args.h"
+#include "interrupt.h"
 #include "tool_io.h"
+#include "tool_paths.h"
 
-#include <pcl_simplex/core/outliers.h>
+#include <pcl_simplex/core/triangulation.h>
+#include <pcl_simplex/intersection_finder.h>
+#include <pcl_simplex/mesh_conversion.h>
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
-#include <pcl/conversions.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
 
@@ -19,99 +20,114 @@
 #include <pcl_simplex/io/organized_query_factory.h>
 #endif
 
+#include <algorithm>
 #include <chrono>
-#include <set>
+#include <cmath>
 #include <cstdio>
 
 using namespace pcl::console;
+using pcl_simplex::tools::OptionTable;
+using pcl_simplex::tools::Range;
 
 namespace {
 
-void
-printHelp(const char* name)
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;         // bad arguments, unreadable input, unwritable output
+constexpr int kExitFailed = 2;        // the reconstruction failed (no mesh written)
+constexpr int kExitIntersections = 3; // mesh written, but it still crosses itself
+
+/** Everything the command line sets; defaults from the core and the adapter. */
+struct Settings
 {
-  const pcl_simplex::ReconstructionParams d;
-  print_error("Syntax is: %s input.{pcd,ply} output.{ply,vtk,obj} <options>\n", name);
-  print_info("  Fits a closed 2-simplex mesh to the points (Delingette 1994). Normals are not needed.\n");
-  print_info("  where options are:\n");
-  print_info("    -vertices N          : vertices of the initial sphere (default: %d)\n", d.initial_vertices);
-  print_info("    -max_vertices N      : upper bound on the output vertices: uniform 4x levels, then adaptive refinement (default: %d)\n",
-             d.max_vertices);
-  print_info("    -iterations N        : iteration cap of each deformation run (default: %d)\n", d.iterations);
-  print_info("    -alpha A             : internal-force gain in (0,1] (default: %g)\n", d.alpha);
-  print_info("    -beta B              : external-force gain in [0,1] (default: %g)\n", d.beta);
-  print_info("    -damping G           : damping in [0.1,1] (default: %g)\n", d.damping);
-  print_info("    -rigidity R          : rigidity (rings) of the first stage (default: %d)\n", d.rigidity);
-  print_info("    -min_rigidity R      : rigidity of the last level (default: %d)\n", d.min_rigidity);
-  print_info("    -distance D          : final attraction distance, fraction of the bbox diagonal (default: %g)\n",
-             d.distance);
-  print_info("    -initial_distance D  : first-stage attraction distance, fraction of the diagonal (default: %g)\n",
-             d.initial_distance);
-  print_info("    -convergence C       : stop a level when mean displacement < C x edge length (default: %g)\n",
-             d.convergence);
-  print_info("    -attraction W        : weight of the data-to-mesh attraction, 0 = paper's force only (default: %g)\n",
-             d.data_attraction);
-  print_info("    -neighbors K         : attract to the mean of the K nearest points, 1 = closest point,\n"
-             "                           0 = from the data's noise ratio: 4 on clean scans, up to 32 (default: %d)\n",
-             pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors());
-  print_info("    -attraction_max_edge E : the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
-             "                           median point spacing, 0 = every level (default: %g)\n",
-             d.attraction_max_edge);
-  print_info("    -refine_passes N     : largest number of refinement passes (default: %d)\n", d.refine_passes);
-  print_info("    -coarsen F           : at the vertex budget, merge faces whose criteria sum below F x the refinement\n"
-             "                           threshold, then refine on, 0 = off (default: %g)\n", d.coarsen);
-  print_info("    -coarsen_cycles N    : coarsening cycles at the budget (default: %d)\n", d.coarsen_cycles);
-  print_info("    -untangle N          : passes of self-intersection removal after the fit, 0 = off (default: %d)\n",
-             d.untangle_passes);
-  print_info("    -gamma G             : metric-parameter adaptation gain, 0 = off (default: %g)\n", d.gamma);
-  print_info("    -adapt_every P       : iterations between adaptations (default: %d)\n", d.adapt_every);
-  print_info("    -refine T            : refinement threshold, fraction of the initial mean face area, 0 = off (default: %g)\n",
-             d.refine);
-  print_info("    -open_missing K      : leave out faces with no data point within K x the median point spacing\n"
-             "                           (opens the surface where the data is missing), 0 = closed (default: %g)\n",
-             d.open_missing);
-  print_info("    -outliers F          : ignore points whose 8th nearest neighbour is farther than F x the median\n"
-             "                           8th-neighbour distance, 0 = keep all (default: %g)\n",
-             pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor());
-  print_info("    -sor K               : drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n"
-             "                           1 standard deviation), 0 = off (default: 0)\n");
-  print_info("    -threads T           : OpenMP threads, 0 = all cores (default: 0)\n");
-  print_info("    -init mesh.{ply,vtk,obj} : closed triangle mesh to start from instead of a sphere\n");
-  print_info("    -polygons            : write the simplex faces as polygons instead of triangles\n");
-  print_info("    -quiet               : no progress bar\n");
+  pcl_simplex::ReconstructionParams params;
+  int neighbors = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors();
+  double outliers = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor();
+  int sor = 0;
+  std::string init;
+  bool polygons = false;
+  bool quiet = false;
+  bool allow_intersections = false;
+};
+
+/** The one place where the options are bound to their fields: help, parsing and ranges. The ranges
+ *  are those of ReconstructionParams (core/reconstruction.h, deformation.h; validate() still checks
+ *  the relations between fields, e.g. min_rigidity <= rigidity). */
+OptionTable
+makeOptions(Settings& s)
+{
+  pcl_simplex::ReconstructionParams& p = s.params;
+  OptionTable t("input.{pcd,ply} output.{ply,vtk,obj}",
+                "Fits a closed 2-simplex mesh to the points (Delingette 1994). Normals are not needed.");
+  t.integer("-vertices", p.initial_vertices, Range::closed(20, 5000000), "N",
+            "vertices of the initial sphere: 20 n^2 with n = round(sqrt(N / 20))")
+    .integer("-max_vertices", p.max_vertices, Range::closed(20, 50000000), "N",
+             "upper bound on the output vertices (and never more than the points): uniform 4x levels,\n"
+             "then adaptive refinement; at least the initial mesh's vertices")
+    .integer("-iterations", p.iterations, Range::closed(1, 1000000), "N", "iteration cap of each deformation run")
+    .real("-alpha", p.alpha, Range::openLow(0, 1), "A", "internal-force gain")
+    .real("-beta", p.beta, Range::closed(0, 1), "B", "external-force gain")
+    .real("-damping", p.damping, Range::closed(0.1, 1), "G", "damping")
+    .integer("-rigidity", p.rigidity, Range::closed(1, 64), "R", "rigidity (rings) of the first stage")
+    .integer("-min_rigidity", p.min_rigidity, Range::closed(1, 64), "R",
+             "rigidity of the last level, at most -rigidity")
+    .real("-distance", p.distance, Range::openLow(0, 1), "D",
+          "final attraction distance, fraction of the bounding-box diagonal")
+    .real("-initial_distance", p.initial_distance, Range::openLow(0, 10), "D",
+          "first-stage attraction distance, fraction of the diagonal, at least -distance")
+    .real("-convergence", p.convergence, Range::openLow(0, 1), "C",
+          "stop a level when the mean displacement < C x the mean edge length")
+    .real("-attraction", p.data_attraction, Range::closed(0, 10), "W",
+          "weight of the data-to-mesh attraction, 0 = the paper's force only")
+    .integer("-neighbors", s.neighbors, Range::closed(0, 64), "K",
+             "attract to the mean of the K nearest points, 1 = closest point,\n"
+             "0 = from the data's noise ratio: 4 on clean scans, up to 32")
+    .real("-attraction_max_edge", p.attraction_max_edge, Range::closed(0, 1e6), "E",
+          "the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
+          "median point spacing, 0 = every level")
+    .integer("-refine_passes", p.refine_passes, Range::closed(0, 1000), "N", "largest number of refinement passes")
+    .real("-coarsen", p.coarsen, Range::closed(0, 100), "F",
+          "at the vertex budget, merge faces whose criteria sum below F x the refinement\n"
+          "threshold, then refine on, 0 = off")
+    .integer("-coarsen_cycles", p.coarsen_cycles, Range::closed(0, 1000), "N", "coarsening cycles at the budget")
+    .integer("-untangle", p.untangle_passes, Range::closed(0, 100), "N",
+             "passes of self-intersection removal after the fit, 0 = off (the crossings\n"
+             "are then only counted)")
+    .real("-gamma", p.gamma, Range::closed(0, 0.5), "G", "metric-parameter adaptation gain, 0 = off")
+    .integer("-adapt_every", p.adapt_every, Range::atLeast(1), "P", "iterations between adaptations")
+    .real("-refine", p.refine, Range::closed(0, 10), "T",
+          "refinement threshold, fraction of the initial mean face area, 0 = off")
+    .real("-open_missing", p.open_missing, Range::closed(0, 1000), "K",
+          "leave out faces with no data point within K x the median point spacing\n"
+          "(opens the surface where the data is missing), 0 = closed")
+    .real("-outliers", s.outliers, Range::openLow(1, 1e6).orZero(), "F",
+          "ignore points whose 8th nearest neighbour is farther than F x the median\n"
+          "8th-neighbour distance, 0 = keep all")
+    .integer("-sor", s.sor, Range::closed(0, 1000), "K",
+             "drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n1 standard deviation), 0 = off")
+    .integer("-threads", p.threads, Range::closed(0, 1024), "T", "OpenMP threads, 0 = all cores")
+    .text("-init", s.init, "mesh.{ply,vtk,obj}",
+          "closed triangle mesh to start from instead of a sphere (T triangles give a\n"
+          "simplex mesh of T vertices: at most -max_vertices)")
+    .defaultText("sphere")
+    .flag("-polygons", s.polygons,
+          "write the simplex faces as polygons instead of triangles; they are not planar:\n"
+          "OBJ readers that triangulate (Open3D) may read 0 triangles from an .obj, use .ply")
+    .flag("-allow_intersections", s.allow_intersections,
+          "exit 0 even when the mesh still crosses itself after the clean-up")
+    .flag("-quiet", s.quiet, "no progress bar")
+    .positionals(2, 2)
+    .note("Exit codes: 0 written; 1 bad arguments, unreadable input or unwritable output (nothing written);\n"
+          "  2 the reconstruction failed (nothing written); 3 written, but self-intersections remain after\n"
+          "  the clean-up (-untangle; use -allow_intersections to accept them with exit 0).");
+  return t;
 }
 
-const std::set<std::string> kValueOptions = {"-vertices", "-max_vertices", "-iterations", "-alpha", "-beta",
-                                             "-damping", "-rigidity", "-min_rigidity", "-distance",
-                                             "-initial_distance", "-convergence", "-threads", "-init", "-attraction",
-                                             "-neighbors", "-gamma", "-adapt_every", "-refine", "-sor",
-                                             "-open_missing", "-outliers", "-untangle",
-                                             "-attraction_max_edge", "-refine_passes", "-coarsen",
-                                             "-coarsen_cycles"};
-const std::set<std::string> kSwitches = {"-polygons", "-quiet", "-h", "--help"};
-
-/** Parse a numeric option strictly: a present option without a readable value is an error. */
-template <typename T>
-bool
-parseChecked(int argc, char** argv, const char* opt, T& value)
+/** Vertices of the initial geodesic sphere for -vertices n (enclosingSphere() in the core). */
+long
+sphereVertices(int vertices)
 {
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) != opt)
-      continue;
-    if (i + 1 >= argc) {
-      print_error("Option %s needs a value\n", opt);
-      return false;
-    }
-    const std::string text = argv[i + 1];
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || end == text.c_str() || *end != '\0') {
-      print_error("Option %s: cannot read '%s' as a number\n", opt, text.c_str());
-      return false;
-    }
-    value = static_cast<T>(v);
-  }
-  return true;
+  const long n = std::max(1L, std::lround(std::sqrt(vertices / 20.0)));
+  return 20 * n * n;
 }
 
 } // namespace
@@ -119,116 +135,92 @@ parseChecked(int argc, char** argv, const char* opt, T& value)
 int
 main(int argc, char** argv)
 {
-  if (find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv[0]);
-    return 0;
-  }
-  print_info("Reconstruct a surface with a deformable simplex mesh. For more information, use: %s -h\n", argv[0]);
+  Settings s;
+  OptionTable table = makeOptions(s);
   std::vector<std::string> positional;
-  std::string error;
-  if (!pcl_simplex::tools::splitArguments(argc, argv, kSwitches, kValueOptions, positional, error)) {
-    print_error("%s\n", error.c_str());
-    return 1;
-  }
-  if (positional.size() != 2) {
-    print_error("Expected one input and one output file, got %zu file arguments (see -h)\n", positional.size());
-    return 1;
-  }
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, positional); code >= 0)
+    return code;
+  print_info("Reconstruct a surface with a deformable simplex mesh. For more information, use: %s -h\n", argv[0]);
   const std::string input = positional[0], output = positional[1];
   const std::string out_ext = pcl_simplex::tools::extension(output);
   if (out_ext != ".ply" && out_ext != ".vtk" && out_ext != ".obj") {
     print_error("Output must be .ply, .vtk or .obj, got '%s'\n", output.c_str());
-    return 1;
+    return kExitError;
   }
-
-  pcl_simplex::ReconstructionParams p;
-  if (!parseChecked(argc, argv, "-vertices", p.initial_vertices) ||
-      !parseChecked(argc, argv, "-max_vertices", p.max_vertices) ||
-      !parseChecked(argc, argv, "-iterations", p.iterations) || !parseChecked(argc, argv, "-alpha", p.alpha) ||
-      !parseChecked(argc, argv, "-beta", p.beta) || !parseChecked(argc, argv, "-damping", p.damping) ||
-      !parseChecked(argc, argv, "-rigidity", p.rigidity) ||
-      !parseChecked(argc, argv, "-min_rigidity", p.min_rigidity) ||
-      !parseChecked(argc, argv, "-distance", p.distance) ||
-      !parseChecked(argc, argv, "-initial_distance", p.initial_distance) ||
-      !parseChecked(argc, argv, "-convergence", p.convergence) || !parseChecked(argc, argv, "-threads", p.threads) ||
-      !parseChecked(argc, argv, "-attraction", p.data_attraction) || !parseChecked(argc, argv, "-gamma", p.gamma) ||
-      !parseChecked(argc, argv, "-adapt_every", p.adapt_every) || !parseChecked(argc, argv, "-refine", p.refine) ||
-      !parseChecked(argc, argv, "-open_missing", p.open_missing) ||
-      !parseChecked(argc, argv, "-untangle", p.untangle_passes) ||
-      !parseChecked(argc, argv, "-attraction_max_edge", p.attraction_max_edge) ||
-      !parseChecked(argc, argv, "-refine_passes", p.refine_passes) || !parseChecked(argc, argv, "-coarsen", p.coarsen) ||
-      !parseChecked(argc, argv, "-coarsen_cycles", p.coarsen_cycles))
-    return 1;
-  if (p.min_rigidity > p.rigidity && !find_switch(argc, argv, "-min_rigidity"))
+  std::string error;
+  if (!pcl_simplex::tools::checkOutputFile(output, {input, s.init}, error)) {
+    print_error("%s\n", error.c_str());
+    return kExitError;
+  }
+  pcl_simplex::ReconstructionParams& p = s.params;
+  if (p.min_rigidity > p.rigidity && !table.given("-min_rigidity"))
     p.min_rigidity = p.rigidity;
   try {
     p.validate();
   } catch (const std::exception& e) {
     print_error("Invalid parameter: %s\n", e.what());
-    return 1;
+    return kExitError;
   }
-  int neighbors = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getNeighbors(), sor = 0;
-  double outliers = pcl::SimplexMeshReconstruction<pcl::PointXYZ>().getOutlierFactor();
-  if (!parseChecked(argc, argv, "-neighbors", neighbors) || !parseChecked(argc, argv, "-sor", sor) ||
-      !parseChecked(argc, argv, "-outliers", outliers))
-    return 1;
-  if (sor < 0 || sor > 1000) {
-    print_error("Invalid parameter: sor = %d, expected 0 (off) to 1000\n", sor);
-    return 1;
+  if (s.polygons && out_ext == ".obj")
+    print_warn("-polygons: the simplex faces are not planar; OBJ readers that triangulate them (Open3D) may read "
+               "0 triangles from %s (.ply keeps them)\n", output.c_str());
+
+  // The vertex budget is an upper bound: an initial mesh above it is refused before any work.
+  pcl_simplex::SimplexMesh initial_mesh;
+  if (!s.init.empty()) {
+    pcl::PolygonMesh init_mesh;
+    if (!pcl_simplex::tools::loadMesh(s.init, init_mesh))
+      return kExitError;
+    try {
+      initial_mesh = pcl_simplex::simplexMeshFromPolygonMesh(init_mesh);
+    } catch (const std::exception& e) {
+      print_error("Cannot start from %s: %s\n", s.init.c_str(), e.what());
+      return kExitError;
+    }
+    if (initial_mesh.numVertices() > static_cast<std::size_t>(p.max_vertices)) {
+      print_error("-init %s: its %zu triangles give a simplex mesh of %zu vertices, more than -max_vertices %d "
+                  "(raise -max_vertices or start from a coarser mesh)\n",
+                  s.init.c_str(), init_mesh.polygons.size(), initial_mesh.numVertices(), p.max_vertices);
+      return kExitError;
+    }
+    if (table.given("-vertices"))
+      print_warn("-vertices is ignored with -init (the initial mesh is %s)\n", s.init.c_str());
   }
-  try {
-    if (outliers != 0.0)
-      pcl_simplex::checkIsolatedPointParameters(pcl::SimplexMeshReconstruction<pcl::PointXYZ>::kOutlierNeighbors,
-                                                outliers);
-  } catch (const std::exception& e) {
-    print_error("Invalid parameter: -outliers: %s (0 = off)\n", e.what());
-    return 1;
+  else if (sphereVertices(p.initial_vertices) > p.max_vertices) {
+    const long n = std::lround(std::sqrt(sphereVertices(p.initial_vertices) / 20.0));
+    const long largest = static_cast<long>(std::floor(std::sqrt(p.max_vertices / 20.0))); // >= 1: max >= 20
+    print_error("-vertices %d gives an initial sphere of %ld vertices (20 x %ld^2), more than -max_vertices %d "
+                "(use -vertices %ld or less, or raise -max_vertices)\n",
+                p.initial_vertices, 20 * n * n, n, p.max_vertices, 20 * largest * largest);
+    return kExitError;
   }
-  if (neighbors < 0 || neighbors > 64) {
-    print_error("Invalid parameter: neighbors = %d, expected 0 (from the noise ratio) to 64\n", neighbors);
-    return 1;
-  }
-  const bool quiet = find_switch(argc, argv, "-quiet");
 
   TicToc total;
   total.tic();
-  pcl::PCLPointCloud2 blob;
   print_highlight("Loading ");
   print_value("%s\n", input.c_str());
-  if (!pcl_simplex::tools::loadCloud(input, blob))
-    return 1;
-  int xyz_fields = 0;
-  for (const auto& f : blob.fields)
-    xyz_fields += (f.name == "x" || f.name == "y" || f.name == "z") ? 1 : 0;
-  if (xyz_fields != 3) {
-    print_error("Input %s has no x, y, z fields\n", input.c_str());
-    return 1;
-  }
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::fromPCLPointCloud2(blob, *cloud);
+  if (!pcl_simplex::tools::loadPointXYZ(input, *cloud))
+    return kExitError;
   print_info("  %zu points\n", cloud->size());
-  if (sor > 0) {
+  if (s.sor > 0) {
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
     filter.setInputCloud(cloud);
-    filter.setMeanK(sor);
+    filter.setMeanK(s.sor);
     filter.setStddevMulThresh(1.0);
     pcl::PointCloud<pcl::PointXYZ>::Ptr kept(new pcl::PointCloud<pcl::PointXYZ>);
     filter.filter(*kept);
-    print_info("  statistical outlier removal (k = %d): %zu points kept\n", sor, kept->size());
+    print_info("  statistical outlier removal (k = %d): %zu points kept\n", s.sor, kept->size());
     cloud = kept;
   }
 
   pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
   simplex.setParameters(p);
-  simplex.setOutputPolygons(find_switch(argc, argv, "-polygons"));
-  simplex.setNeighbors(neighbors);
-  simplex.setOutlierFactor(outliers);
-  std::string init;
-  if (parse_argument(argc, argv, "-init", init) >= 0) {
-    pcl::PolygonMesh init_mesh;
-    if (!pcl_simplex::tools::loadMesh(init, init_mesh) || !simplex.setInitialMesh(init_mesh))
-      return 1;
-  }
+  simplex.setOutputPolygons(s.polygons);
+  simplex.setNeighbors(s.neighbors);
+  simplex.setOutlierFactor(s.outliers);
+  if (!s.init.empty())
+    simplex.setInitialMesh(initial_mesh);
   simplex.setInputCloud(cloud);
 #ifdef PCL_SIMPLEX_HAVE_ORGANIZED
   // Organized input from a pinhole range camera: O(1) closest point by projection onto the image
@@ -251,10 +243,11 @@ main(int argc, char** argv)
     }
   }
 #endif
+  pcl_simplex::tools::interrupt::install(); // an interrupted write leaves no temporary file
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   bool drew = false;
-  if (!quiet)
+  if (!s.quiet)
     simplex.setProgressCallback([&](int iteration, int stage, double residual) {
       const auto now = std::chrono::steady_clock::now();
       if (now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
@@ -274,11 +267,11 @@ main(int argc, char** argv)
     std::fprintf(stderr, "\n");
   if (mesh.polygons.empty()) {
     print_error("Reconstruction failed (see the error above)\n");
-    return 2;
+    return kExitFailed;
   }
   const double fit_ms = tt.toc();
   if (!pcl_simplex::tools::saveMeshAtomically(output, mesh))
-    return 1;
+    return kExitError;
   const auto& r = simplex.getResult();
   print_highlight("Saved ");
   print_value("%s", output.c_str());
@@ -292,17 +285,40 @@ main(int argc, char** argv)
              "vertex-to-data distance mean %g, max %g\n",
              r.iterations, r.levels, r.refinement_passes, r.refined_faces, r.coarsened_vertices, r.mean_distance,
              r.max_distance);
+  // Self-intersections left: after untangle(), or counted here when it is off (-untangle 0).
+  std::size_t crossing = r.untangled.final_triangles;
   if (r.untangled.initial_triangles > 0)
     print_info("  self-intersecting triangles: %zu, after %d untangle passes %zu\n", r.untangled.initial_triangles,
                r.untangled.passes, r.untangled.final_triangles);
-  if (neighbors == 0 && simplex.getUsedNeighbors() > 0) // not with the organized query
+  if (p.untangle_passes == 0) {
+    const std::vector<std::uint8_t> flags =
+      pcl_simplex::makeIntersectionFinder(p.threads)->intersectingTriangles(pcl_simplex::toTriangleMesh(r.mesh));
+    crossing = static_cast<std::size_t>(std::count(flags.begin(), flags.end(), std::uint8_t(1)));
+    print_info("  self-intersecting triangles: %zu (-untangle 0: not removed)\n", crossing);
+  }
+  if (s.neighbors == 0 && simplex.getUsedNeighbors() > 0) // not with the organized query
     print_info("  attraction to the mean of %d nearest points (noise ratio %.2f, -neighbors 0)\n",
                simplex.getUsedNeighbors(), simplex.getNoiseRatio());
   if (simplex.getRemovedOutliers() > 0)
-    print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), outliers);
+    print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), s.outliers);
   if (r.num_omitted_faces > 0)
     print_info("  %zu faces left out: no data within %g x the point spacing %g (-open_missing 0 keeps it closed)\n",
                r.num_omitted_faces, p.open_missing, r.point_spacing);
   print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
-  return 0;
+  if (crossing > 0) {
+    if (s.allow_intersections) {
+      print_warn("%s crosses itself: %zu self-intersecting triangles remain (accepted: -allow_intersections)\n",
+                 output.c_str(), crossing);
+      return kExitOk;
+    }
+    print_error("%s was written but crosses itself: %zu self-intersecting triangles remain %s (-allow_intersections "
+                "accepts them); exit code %d\n",
+                output.c_str(), crossing,
+                p.untangle_passes == 0 ? "(-untangle 0: none removed; -untangle N removes them)"
+                                       : "after the clean-up (more -untangle passes or another -max_vertices may "
+                                         "remove them)",
+                kExitIntersections);
+    return kExitIntersections;
+  }
+  return kExitOk;
 }
