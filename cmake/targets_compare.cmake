@@ -18,7 +18,8 @@ if(TARGET pcl_simplex AND TARGET pcl_simplex_eval AND TARGET pcl_simplex_eval_io
     add_executable(test_compare_tool ${_cmp_root}/test/tools/test_compare_tool.cpp)
     target_link_libraries(test_compare_tool PRIVATE GTest::gtest_main)
     target_compile_definitions(test_compare_tool PRIVATE
-      PCL_SIMPLEX_COMPARE_TOOL="$<TARGET_FILE:pcl_simplex_compare>")
+      PCL_SIMPLEX_COMPARE_TOOL="$<TARGET_FILE:pcl_simplex_compare>"
+      PCL_SIMPLEX_SAMPLE="${_cmp_root}/data/bunny_36k.pcd")
     add_dependencies(test_compare_tool pcl_simplex_compare)
     pcl_simplex_set_warnings(test_compare_tool)
     if(TARGET pcl_simplex_render)

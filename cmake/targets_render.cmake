@@ -45,7 +45,7 @@ else()
   target_include_directories(pcl_simplex_render PUBLIC ${_render_root}/tools)
   # The header only needs pcl::PolygonMesh; VTK and X11 stay private.
   target_link_libraries(pcl_simplex_render PUBLIC pcl_common
-                        PRIVATE pcl_surface pcl_simplex_eval_io ${_render_vtk_targets} X11::X11)
+                        PRIVATE pcl_surface pcl_simplex_eval_io pcl_simplex_tool_cli ${_render_vtk_targets} X11::X11)
   # VTK's object factories (OpenGL render window, FreeType text) are registered by the sources
   # that include the VTK headers, i.e. in this library.
   vtk_module_autoinit(TARGETS pcl_simplex_render MODULES ${_render_vtk_targets})

@@ -26,8 +26,9 @@
  * Chamfer) on a pipe. VTK aborts without an X display: the child checks first, and whatever
  * happens to it only costs the pictures ("PNG rendering skipped: ..."), never the results.
  */
-#include "io_tool_args.h"
+#include "interrupt.h"
 #include "tool_io.h"
+#include "tool_paths.h"
 #ifdef PCL_SIMPLEX_HAVE_RENDER
 #include "render/mesh_render.h"
 #endif
@@ -39,7 +40,6 @@
 
 #include <pcl/common/common.h>
 #include <pcl/common/io.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/features/normal_3d_omp.h>
@@ -73,6 +73,8 @@
 #include <vector>
 
 using namespace pcl::console;
+using pcl_simplex::tools::OptionTable;
+using pcl_simplex::tools::Range;
 namespace ev = pcl_simplex::eval;
 namespace fs = std::filesystem;
 
@@ -84,89 +86,56 @@ const char* const kDefaultOut = "out/compare";
 constexpr int kDefaultDepth = 8;
 constexpr long kDefaultSamples = 200000;
 constexpr int kNormalK = 20;
-constexpr double kGp3Mu = 2.5;
+constexpr double kGp3Mu = 2.5; // also in the help
 constexpr int kMcResolution = 100;
 
-void
-printHelp(const char* name)
+/** Everything the command line sets. */
+struct Settings
 {
-  print_error("Syntax is: %s input.{pcd,ply} <options>\n", name);
-  print_info("  Reconstructs the input with several methods and compares them (results.md, results.csv,\n"
-             "  <method>.ply and the pictures <method>.png, side_by_side.png in the output folder).\n");
-  print_info("  where options are:\n");
-  print_info("    -reference ref.ply : reference mesh; without it the distance input points -> mesh is reported\n");
-  print_info("    -out DIR           : output folder (default: %s)\n", kDefaultOut);
-  print_info("    -methods LIST      : comma-separated subset of simplex,poisson,gp3,mc (default: %s)\n",
-             kDefaultMethods);
-  print_info("    -depth D           : Poisson octree depth, 1..16 (default: %d)\n", kDefaultDepth);
-  print_info("    -samples N         : surface samples per mesh for the metrics (default: %ld)\n", kDefaultSamples);
-  print_info("    -threads T         : threads for every method and the metrics, 0 = all cores (default: 0)\n");
+  std::string reference;
+  std::string out_dir = kDefaultOut;
+  std::string methods = kDefaultMethods;
+  int depth = kDefaultDepth;
+  long long samples = kDefaultSamples;
+  int threads = 0;
+  bool no_png = false;
+};
+
+/** The one place where the options are bound to their fields: help, parsing and ranges. */
+OptionTable
+makeOptions(Settings& s)
+{
+  OptionTable t("input.{pcd,ply}",
+                "Reconstructs the input with several methods and compares them (results.md, results.csv,\n"
+                "  <method>.ply and the pictures <method>.png, side_by_side.png in the output folder).");
+  t.text("-reference", s.reference, "ref.ply",
+         "reference mesh; without it the distance input points -> mesh is reported")
+    .text("-out", s.out_dir, "DIR", "output folder (created when missing)")
+    .text("-methods", s.methods, "LIST", "comma-separated subset of simplex,poisson,gp3,mc")
+    .integer("-depth", s.depth, Range::closed(1, 16), "D", "Poisson octree depth")
+    .integer("-samples", s.samples, Range::closed(1, 1e9), "N", "surface samples per mesh for the metrics")
+    .integer("-threads", s.threads, Range::closed(0, 1024), "T",
+             "threads for every method and the metrics, 0 = all cores")
 #ifdef PCL_SIMPLEX_HAVE_RENDER
-  print_info("    -no_png            : do not draw DIR/<method>.png and DIR/side_by_side.png (default: draw them;\n"
-             "                         needs an X display, headless: xvfb-run -a %s ...)\n",
-             name);
+    .flag("-no_png", s.no_png,
+          "do not draw DIR/<method>.png and DIR/side_by_side.png (drawing them\n"
+          "needs an X display, headless: xvfb-run -a pcl_simplex_compare ...)")
 #else
-  print_info("    -no_png            : accepted; this build has no PNG rendering (VTK rendering not found)\n");
+    .flag("-no_png", s.no_png, "accepted; this build has no PNG rendering (VTK rendering not found)")
 #endif
-  print_info("  Peers get the input's normals if it has normal_x/y/z, else NormalEstimationOMP (k = %d)\n"
-             "  oriented toward the .pcd sensor origin when it is not (0,0,0), else away from the centroid.\n",
-             kNormalK);
-  print_info("  GP3: radius = %.1f x mean NN spacing, mu = %.1f, max NN 100, angles as in PCL's tutorial.\n",
-             kGp3Mu, kGp3Mu);
-  print_info("  MC: MarchingCubesHoppe, grid %d^3, iso 0, 5%% grid extension, voxels farther than 2 cell\n"
-             "      diagonals from the data ignored; near-duplicate output vertices welded.\n",
-             kMcResolution);
-}
-
-const std::set<std::string> kValueOptions = {"-reference", "-out", "-methods", "-depth", "-samples", "-threads"};
-const std::set<std::string> kSwitches = {"-h", "--help", "-no_png"};
-
-/** Strict integer option: present without a readable integer value is an error. */
-bool
-parseInt(int argc, char** argv, const char* opt, long& value)
-{
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) != opt)
-      continue;
-    if (i + 1 >= argc) {
-      print_error("Option %s needs a value\n", opt);
-      return false;
-    }
-    const std::string text = argv[i + 1];
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || end == text.c_str() || *end != '\0' || errno != 0) {
-      print_error("Option %s: cannot read '%s' as an integer\n", opt, text.c_str());
-      return false;
-    }
-    value = v;
-  }
-  return true;
-}
-
-bool
-parseString(int argc, char** argv, const char* opt, std::string& value)
-{
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) != opt)
-      continue;
-    if (i + 1 >= argc) {
-      print_error("Option %s needs a value\n", opt);
-      return false;
-    }
-    value = argv[i + 1];
-  }
-  return true;
-}
-
-bool
-hasField(const pcl::PCLPointCloud2& blob, const char* name)
-{
-  for (const auto& f : blob.fields)
-    if (f.name == name)
-      return true;
-  return false;
+    .positionals(1, 1)
+    .note("Peers get the input's normals if it has normal_x/y/z, else NormalEstimationOMP (k = " +
+          std::to_string(kNormalK) +
+          ")\n  oriented toward the .pcd sensor origin when it is not (0,0,0), else away from the centroid.")
+    .note("GP3: radius = 2.5 x mean NN spacing, mu = 2.5, max NN 100, angles as in PCL's tutorial.")
+    .note("MC: MarchingCubesHoppe, grid " + std::to_string(kMcResolution) +
+          "^3, iso 0, 5% grid extension, voxels farther than 2 cell\n"
+          "      diagonals from the data ignored; near-duplicate output vertices welded.")
+    .note("Each method runs in a child process; SIGINT/SIGTERM stop the children too and remove their\n"
+          "  partial files (a mesh is written under a temporary name, then renamed).")
+    .note("Exit codes: 0 compared (some methods may have failed, see the table); 1 bad arguments, unreadable\n"
+          "  input or unwritable folder; 2 every method failed (the table is still written).");
+  return t;
 }
 
 double
@@ -179,6 +148,7 @@ now()
 struct Setup
 {
   pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointNormal> cloud; // x, y, z and normals (NaN without) of any numeric type
   bool has_normals = false;
   Eigen::Vector3f origin = Eigen::Vector3f::Zero();
   int depth = kDefaultDepth;
@@ -227,21 +197,17 @@ peerCloud(const Setup& s, std::string& note)
 {
   pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
   if (s.has_normals) {
-    pcl::PointCloud<pcl::PointNormal> all;
-    pcl::fromPCLPointCloud2(s.blob, all);
-    for (const auto& p : all)
+    for (const auto& p : s.cloud)
       if (pcl::isFinite(p) && std::isfinite(p.normal_x) && std::isfinite(p.normal_y) &&
           std::isfinite(p.normal_z) && (p.normal_x != 0.f || p.normal_y != 0.f || p.normal_z != 0.f))
         out->push_back(p);
     note = "input normals";
     return out;
   }
-  pcl::PointCloud<pcl::PointXYZ> all;
-  pcl::fromPCLPointCloud2(s.blob, all);
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& p : all)
+  for (const auto& p : s.cloud)
     if (pcl::isFinite(p))
-      xyz->push_back(p);
+      xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
   pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
   ne.setInputCloud(xyz);
   ne.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
@@ -349,7 +315,7 @@ runMethod(const std::string& method, const Setup& s, ChildReport& report)
   try {
     if (method == "simplex") {
       pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-      pcl::fromPCLPointCloud2(s.blob, *cloud);
+      pcl::copyPointCloud(s.cloud, *cloud);
       pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
       simplex.setNumberOfThreads(s.threads);
       simplex.setInputCloud(cloud);
@@ -456,6 +422,7 @@ forkAndRun(const std::string& method, const Setup& s, Result& r)
   }
   std::fflush(nullptr);
   const double t0 = now();
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     close(fds[0]);
@@ -464,6 +431,7 @@ forkAndRun(const std::string& method, const Setup& s, Result& r)
     return;
   }
   if (pid == 0) {
+    pcl_simplex::tools::interrupt::setUpChild(parent); // dies with the parent
     close(fds[0]);
     ChildReport report;
     const int code = runMethod(method, s, report);
@@ -474,11 +442,17 @@ forkAndRun(const std::string& method, const Setup& s, Result& r)
     _exit(code);
   }
   close(fds[1]);
+  // Interrupted, the parent stops the child and removes its temporary mesh (the child removes it
+  // too, unless it is killed with SIGKILL).
+  pcl_simplex::tools::interrupt::addChild(pid);
+  const pcl_simplex::tools::interrupt::RegisteredFile child_tmp(
+    pcl_simplex::tools::temporaryMeshPath(s.out_dir + "/" + method + ".ply", static_cast<long>(pid)));
   int status = 0;
   struct rusage usage;
   std::memset(&usage, 0, sizeof(usage));
   while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
+  pcl_simplex::tools::interrupt::forgetChild(pid);
   const double wall = now() - t0;
   ChildReport report;
   const ssize_t got = read(fds[0], &report, sizeof(report));
@@ -529,6 +503,7 @@ bool
 writeAtomically(const std::string& path, const std::string& text)
 {
   const std::string tmp = path + ".tmp";
+  const pcl_simplex::tools::interrupt::RegisteredFile registered(tmp);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f)
@@ -718,6 +693,7 @@ startPictures(const std::vector<Result>& results, const std::string& out_dir, co
     return c;
   }
   std::fflush(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     for (int fd : {labels[0], labels[1], report[0], report[1]})
@@ -726,6 +702,7 @@ startPictures(const std::vector<Result>& results, const std::string& out_dir, co
     return c;
   }
   if (pid == 0) {
+    pcl_simplex::tools::interrupt::setUpChild(parent); // dies with the parent
     close(labels[1]);
     close(report[0]);
     int code = 1;
@@ -740,6 +717,7 @@ startPictures(const std::vector<Result>& results, const std::string& out_dir, co
   }
   close(labels[0]);
   close(report[1]);
+  pcl_simplex::tools::interrupt::addChild(pid);
   c.pid = pid;
   c.labels_fd = labels[1];
   c.report_fd = report[0];
@@ -794,6 +772,7 @@ finishPictures(RenderChild& c, const std::vector<std::string>& labels, std::stri
   int status = 0;
   while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
   }
+  pcl_simplex::tools::interrupt::forgetChild(c.pid);
   c.pid = -1;
   if (timed_out) {
     message = "the renderer took more than " + std::to_string(kRenderTimeoutSeconds) + " s and was stopped";
@@ -819,43 +798,20 @@ finishPictures(RenderChild& c, const std::vector<std::string>& labels, std::stri
 int
 main(int argc, char** argv)
 {
-  if (find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv[0]);
-    return 0;
-  }
-  print_info("Compare surface reconstructions. For more information, use: %s -h\n", argv[0]);
+  Settings settings;
+  OptionTable table = makeOptions(settings);
   std::vector<std::string> positional;
-  std::string argument_error;
-  if (!pcl_simplex::tools::splitArguments(argc, argv, kSwitches, kValueOptions, positional, argument_error)) {
-    print_error("%s\n", argument_error.c_str());
-    return 1;
-  }
-  if (positional.size() != 1) {
-    print_error("Expected one input file, got %zu file arguments (see -h)\n", positional.size());
-    return 1;
-  }
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, positional); code >= 0)
+    return code;
+  print_info("Compare surface reconstructions. For more information, use: %s -h\n", argv[0]);
   const std::string input = positional[0];
-  std::string reference_path, out_dir = kDefaultOut, methods_text = kDefaultMethods;
-  long depth = kDefaultDepth, samples = kDefaultSamples, threads = 0;
-  if (!parseString(argc, argv, "-reference", reference_path) || !parseString(argc, argv, "-out", out_dir) ||
-      !parseString(argc, argv, "-methods", methods_text) || !parseInt(argc, argv, "-depth", depth) ||
-      !parseInt(argc, argv, "-samples", samples) || !parseInt(argc, argv, "-threads", threads))
-    return 1;
-  if (depth < 1 || depth > 16) {
-    print_error("Invalid -depth %ld, expected 1 to 16\n", depth);
-    return 1;
-  }
-  if (samples < 1) {
-    print_error("Invalid -samples %ld, expected a positive integer\n", samples);
-    return 1;
-  }
-  if (threads < 0 || threads > 1024) {
-    print_error("Invalid -threads %ld, expected 0 to 1024\n", threads);
-    return 1;
-  }
+  const std::string& reference_path = settings.reference;
+  const std::string& out_dir = settings.out_dir;
+  const long long samples = settings.samples;
+  const bool no_png = settings.no_png;
   std::vector<std::string> methods;
   {
-    std::stringstream ss(methods_text);
+    std::stringstream ss(settings.methods);
     std::string m;
     while (std::getline(ss, m, ',')) {
       if (m.empty())
@@ -876,64 +832,55 @@ main(int argc, char** argv)
     return 1;
   }
 
+  std::string error;
   Setup s;
-  s.depth = static_cast<int>(depth);
-  s.threads = static_cast<int>(threads);
+  s.depth = settings.depth;
+  s.threads = settings.threads;
   s.out_dir = out_dir;
   print_highlight("Loading ");
   print_value("%s\n", input.c_str());
-  if (!pcl_simplex::tools::loadCloud(input, s.blob))
+  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  if (!pcl_simplex::tools::loadCloud(input, s.blob, &origin))
     return 1;
-  if (!hasField(s.blob, "x") || !hasField(s.blob, "y") || !hasField(s.blob, "z")) {
-    print_error("Input %s has no x, y, z fields\n", input.c_str());
-    return 1;
-  }
-  if (s.blob.width * s.blob.height == 0) {
-    print_error("Input %s holds no point\n", input.c_str());
+  if (!pcl_simplex::tools::toPointNormal(s.blob, s.cloud, s.has_normals, error)) {
+    print_error("Cannot read the points of %s: %s\n", input.c_str(), error.c_str());
     return 1;
   }
-  s.has_normals = hasField(s.blob, "normal_x") && hasField(s.blob, "normal_y") && hasField(s.blob, "normal_z");
-  if (pcl_simplex::tools::extension(input) == ".pcd") {
-    pcl::PCLPointCloud2 header;
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, type = 0;
-    unsigned int offset = 0;
-    if (pcl::PCDReader().readHeader(input, header, origin, orientation, version, type, offset) == 0)
-      s.origin = origin.head<3>();
-  }
-  print_info("  %u points, %s\n", s.blob.width * s.blob.height,
-             s.has_normals ? "with normals" : "no normals (peers estimate them)");
+  s.origin = origin.head<3>();
+  print_info("  %zu points, %s\n", s.cloud.size(), s.has_normals ? "with normals" : "no normals (peers estimate them)");
 
   ev::Mesh reference;
   const bool with_reference = !reference_path.empty();
-  if (with_reference) {
-    std::string error;
-    if (!ev::loadMesh(reference_path, reference, &error)) {
-      print_error("Cannot load the reference %s: %s\n", reference_path.c_str(), error.c_str());
-      return 1;
-    }
-  }
+  if (with_reference && !pcl_simplex::tools::loadEvalMesh(reference_path, reference))
+    return 1;
   std::vector<ev::Point3> input_points;
-  if (!with_reference) {
-    std::string error;
-    if (!ev::pointsFromCloud(s.blob, input_points, &error)) {
-      print_error("Cannot read the input points: %s\n", error.c_str());
-      return 1;
-    }
-  }
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir)) {
-    print_error("Cannot create the output folder %s\n", out_dir.c_str());
+  if (!with_reference && !ev::pointsFromCloud(s.blob, input_points, &error)) {
+    print_error("Cannot read the input points: %s\n", error.c_str());
     return 1;
   }
 
-  const bool no_png = find_switch(argc, argv, "-no_png");
-  // Never leave pictures of an earlier run beside the new results.
+  // Before any work: the folder is writable and none of its outputs is an input (they are removed
+  // below, so that no result of an earlier run stands beside this one's).
+  if (!pcl_simplex::tools::prepareOutputFolder(out_dir, error)) {
+    print_error("%s\n", error.c_str());
+    return 1;
+  }
+  std::vector<std::string> outputs = {out_dir + "/results.md", out_dir + "/results.csv",
+                                      out_dir + "/side_by_side.png"};
   for (const auto& m : methods)
-    fs::remove(out_dir + "/" + m + ".png", ec);
-  fs::remove(out_dir + "/side_by_side.png", ec);
+    for (const char* ext : {".ply", ".json", ".png"})
+      outputs.push_back(out_dir + "/" + m + ext);
+  for (const std::string& in : {input, reference_path})
+    if (!in.empty() && !pcl_simplex::tools::checkNotAnOutput(in, outputs, error)) {
+      print_error("%s\n", error.c_str());
+      return 1;
+    }
+
+  std::error_code ec;
+  for (const std::string& o : outputs)
+    fs::remove(o, ec);
+  // Interrupted (SIGINT, SIGTERM, SIGHUP), the tool stops its children and removes the temporary files.
+  pcl_simplex::tools::interrupt::install();
 
   double baseline_mb = 0.0; // largest resident set of the parent at a fork
 
@@ -941,8 +888,6 @@ main(int argc, char** argv)
   for (std::size_t i = 0; i < methods.size(); ++i) {
     print_highlight("Running ");
     print_value("%s\n", methods[i].c_str());
-    const std::string mesh_path = out_dir + "/" + methods[i] + ".ply";
-    fs::remove(mesh_path, ec); // never report a stale mesh
     baseline_mb = std::max(baseline_mb, currentRssMb());
     forkAndRun(methods[i], s, results[i]);
     print_info("  %s, %.2f s, peak %.1f MB%s%s\n", results[i].status.c_str(), results[i].seconds,
@@ -975,7 +920,6 @@ main(int argc, char** argv)
       continue;
     const std::string mesh_path = out_dir + "/" + r.method + ".ply";
     ev::Mesh mesh;
-    std::string error;
     if (!ev::loadMesh(mesh_path, mesh, &error)) {
       r.ok = false;
       r.status = "failed: cannot read back mesh (" + error + ")";
@@ -1052,7 +996,7 @@ main(int argc, char** argv)
                                  "peak_mb"};
   std::ostringstream md, csv;
   md << "# Reconstruction comparison\n\n";
-  md << "Input: `" << input << "` (" << s.blob.width * s.blob.height << " points, "
+  md << "Input: `" << input << "` (" << s.cloud.size() << " points, "
      << (s.has_normals ? "normals from the input" : "no normals: peers use NormalEstimationOMP k=20, oriented heuristically")
      << ")\n\n";
   if (with_reference)
@@ -1113,5 +1057,9 @@ main(int argc, char** argv)
   std::printf("\n%s", md.str().c_str());
   print_info("Wrote %s/results.md, %s/results.csv%s\n", out_dir.c_str(), out_dir.c_str(),
              pictures_skipped.empty() ? ", the pictures side_by_side.png and <method>.png" : "");
+  if (std::none_of(results.begin(), results.end(), [](const Result& r) { return r.ok; })) {
+    print_error("Every method failed (see %s/results.md); exit code 2\n", out_dir.c_str());
+    return 2;
+  }
   return 0;
 }

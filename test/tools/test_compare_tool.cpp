@@ -2,15 +2,16 @@
 // against an icosphere reference, plus the argument errors. With PNG rendering built in
 // (PCL_SIMPLEX_COMPARE_RENDERS), ctest runs this under xvfb-run when it exists
 // (PCL_SIMPLEX_EXPECT_PNG): the pictures must then be written.
+#include "tool_test_util.h"
+
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cmath>
-#include <cstdio>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -18,24 +19,20 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using pcl_simplex::test::quote;
+using pcl_simplex::test::readAll;
+
+extern char** environ;
 
 namespace {
 
 int
 run(const std::string& args, const std::string& log = "/dev/null", const std::string& env = "")
 {
-  const std::string cmd = env + std::string(PCL_SIMPLEX_COMPARE_TOOL) + " " + args + " > " + log + " 2>&1";
+  const std::string cmd =
+    env + pcl_simplex::test::toolPath(PCL_SIMPLEX_COMPARE_TOOL) + " " + args + " > " + log + " 2>&1";
   const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string
-readAll(const std::string& path)
-{
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
 }
 
 /** Width and height from a PNG's IHDR chunk; false if path is not a PNG. */
@@ -56,92 +53,42 @@ pngSize(const std::string& path, unsigned& w, unsigned& h)
   return true;
 }
 
-/** 3,000 Fibonacci points on the unit sphere, ASCII PCD, no normals. */
-void
-writeSpherePcd(const std::string& path, int n)
-{
-  std::ofstream f(path);
-  f << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << n
-    << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA ascii\n";
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double y = 1.0 - 2.0 * (i + 0.5) / n;
-    const double r = std::sqrt(1.0 - y * y);
-    const double phi = golden * i;
-    f << r * std::cos(phi) << " " << y << " " << r * std::sin(phi) << "\n";
-  }
-}
-
-/** Icosahedron subdivided levels times, projected on the unit sphere, ASCII PLY. */
-void
-writeIcospherePly(const std::string& path, int levels)
-{
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                          {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                          {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  auto normalize = [](std::array<double, 3> p) {
-    const double l = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    return std::array<double, 3>{{p[0] / l, p[1] / l, p[2] / l}};
-  };
-  for (auto& p : v)
-    p = normalize(p);
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = mid.find(key);
-      if (it != mid.end())
-        return it->second;
-      v.push_back(normalize({{(v[a][0] + v[b][0]) / 2, (v[a][1] + v[b][1]) / 2, (v[a][2] + v[b][2]) / 2}}));
-      const int id = static_cast<int>(v.size()) - 1;
-      mid[key] = id;
-      return id;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& tri : f) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
-      g.push_back({{tri[0], a, c}});
-      g.push_back({{tri[1], b, a}});
-      g.push_back({{tri[2], c, b}});
-      g.push_back({{a, b, c}});
-    }
-    f.swap(g);
-  }
-  std::ofstream o(path);
-  o << "ply\nformat ascii 1.0\nelement vertex " << v.size()
-    << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << f.size()
-    << "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : v)
-    o << p[0] << " " << p[1] << " " << p[2] << "\n";
-  for (const auto& tri : f)
-    o << "3 " << tri[0] << " " << tri[1] << " " << tri[2] << "\n";
-}
-
-class CompareTool : public ::testing::Test
+class CompareTool : public pcl_simplex::test::ToolDir
 {
 protected:
   void
   SetUp() override
   {
-    dir_ = fs::temp_directory_path() / ("pcl_simplex_compare_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-    cloud_ = (dir_ / "sphere.pcd").string();
-    reference_ = (dir_ / "icosphere.ply").string();
-    writeSpherePcd(cloud_, 3000);
-    writeIcospherePly(reference_, 4);
+    ToolDir::SetUp();
+    cloud_ = path("sphere.pcd");
+    reference_ = path("icosphere.ply");
+    pcl_simplex::test::writePcd(cloud_, pcl_simplex::test::spherePoints(3000));
+    pcl_simplex::test::writeIcosphere(reference_, 4);
   }
-  void
-  TearDown() override
+  pcl_simplex::test::ToolRun
+  runLogged(const std::string& args)
   {
-    if (!HasFailure())
-      fs::remove_all(dir_);
+    return pcl_simplex::test::runTool(PCL_SIMPLEX_COMPARE_TOOL, args);
   }
-  fs::path dir_;
+  /** Starts the tool without waiting (output to log); its pid. */
+  pid_t
+  spawn(const std::vector<std::string>& args, const std::string& log)
+  {
+    std::vector<std::string> words = {pcl_simplex::test::toolPath(PCL_SIMPLEX_COMPARE_TOOL)};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& w : words)
+      argv.push_back(w.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    return rc == 0 ? pid : -1;
+  }
   std::string cloud_, reference_;
 };
 
@@ -258,4 +205,129 @@ TEST_F(CompareTool, WithoutReferenceReportsCloudDistance)
   ASSERT_TRUE(std::getline(csv, row));
   EXPECT_NE(header.find("cloud_to_mesh_mean"), std::string::npos) << header;
   EXPECT_EQ(row.rfind("poisson,ok,", 0), 0u) << row;
+}
+
+// Issue 16.1: a 0-byte or blank .pcd crashed inside PCL's PCDReader::read (exit 139).
+TEST_F(CompareTool, EmptyPcdIsAnErrorNotACrash)
+{
+  std::ofstream(path("e.pcd")).close();
+  std::ofstream(path("blank.pcd")) << "\n";
+  for (const char* name : {"e.pcd", "blank.pcd"}) {
+    const auto r = runLogged(quote(path(name)) + " -out " + quote(path("out")) + " -no_png");
+    EXPECT_EQ(r.code, 1) << r.log;
+    EXPECT_CONTAINS(r.log, name);
+  }
+  EXPECT_CONTAINS(runLogged(quote(path("e.pcd")) + " -out " + quote(path("out"))).log, "is empty (0 bytes)");
+  EXPECT_FALSE(fs::exists(path("out"))); // nothing created
+}
+
+// Issue 16.2: x, y, z stored as float64 were read as 0: every method failed, exit 0.
+TEST_F(CompareTool, DoublePrecisionInput)
+{
+  pcl_simplex::test::writePcd(path("double.pcd"), pcl_simplex::test::spherePoints(3000, {5, 6, 7}, 2.0), true);
+  const auto r = runLogged(quote(path("double.pcd")) + " -out " + quote(path("out")) +
+                           " -methods simplex,poisson -depth 5 -samples 2000 -threads 2 -no_png");
+  ASSERT_EQ(r.code, 0) << r.log;
+  std::istringstream csv(readAll(path("out/results.csv")));
+  std::string header, simplex, poisson;
+  ASSERT_TRUE(std::getline(csv, header) && std::getline(csv, simplex) && std::getline(csv, poisson));
+  EXPECT_EQ(simplex.rfind("simplex,ok,", 0), 0u) << simplex;
+  EXPECT_EQ(poisson.rfind("poisson,ok,", 0), 0u) << poisson;
+  // cloud_to_mesh_mean (5th column), a fraction of the diagonal: both fit the right sphere.
+  for (const std::string& row : {simplex, poisson}) {
+    std::vector<std::string> cells;
+    std::stringstream ss(row);
+    for (std::string c; std::getline(ss, c, ',');)
+      cells.push_back(c);
+    ASSERT_GT(cells.size(), 5u) << row;
+    EXPECT_LT(std::stod(cells[4]), 0.01) << row;
+  }
+}
+
+TEST_F(CompareTool, EveryMethodFailedExitsTwo)
+{
+  // Three points: too few for the simplex mesh (Poisson makes a mesh of them).
+  pcl_simplex::test::writePcd(path("three.pcd"), {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+  const auto r = runLogged(quote(path("three.pcd")) + " -out " + quote(path("out")) +
+                           " -methods simplex -samples 1000 -no_png");
+  EXPECT_EQ(r.code, 2) << r.log;
+  EXPECT_CONTAINS(r.log, "Every method failed");
+  EXPECT_CONTAINS(readAll(path("out/results.csv")), "simplex,failed");
+}
+
+// Issue 16.5: no output of the folder may replace an input (they are removed before the run).
+TEST_F(CompareTool, InputInsideTheOutputFolderIsRefused)
+{
+  fs::create_directories(path("out"));
+  pcl_simplex::test::writePlyCloud(path("out/poisson.ply"), pcl_simplex::test::spherePoints(1000));
+  const std::string before = readAll(path("out/poisson.ply"));
+  auto r = runLogged(quote(path("out/poisson.ply")) + " -out " + quote(path("out/.")) + " -methods poisson -no_png");
+  EXPECT_EQ(r.code, 1) << r.log;
+  EXPECT_CONTAINS(r.log, "refusing to replace an input");
+  fs::copy_file(reference_, path("out/simplex.ply"));
+  r = runLogged(quote(cloud_) + " -reference " + quote(path("out/simplex.ply")) + " -out " + quote(path("out")) +
+                " -methods simplex -no_png");
+  EXPECT_EQ(r.code, 1) << r.log;
+  EXPECT_CONTAINS(r.log, "refusing to replace an input");
+  EXPECT_EQ(readAll(path("out/poisson.ply")), before);
+  EXPECT_EQ(readAll(path("out/simplex.ply")), readAll(reference_));
+  EXPECT_TRUE(leftovers({"sphere.pcd", "icosphere.ply", "out", "out/poisson.ply", "out/simplex.ply"}).empty());
+}
+
+// Issue 16.6: integers parse as integers, every range is checked.
+TEST_F(CompareTool, NumbersAreParsedStrictly)
+{
+  const std::string args = quote(cloud_) + " -out " + quote(path("out")) + " ";
+  const std::pair<const char*, const char*> cases[] = {
+    {"-depth 6.5", "-depth 6.5: not an integer (expected an integer 1 to 16)"},
+    {"-depth 17", "-depth 17: out of range"},
+    {"-samples 1e5", "-samples 1e5: not an integer"},
+    {"-samples 99999999999999999999", "-samples 99999999999999999999: out of range"},
+    {"-threads 1.5", "-threads 1.5: not an integer"},
+    {"-threads -1", "-threads -1: out of range"},
+  };
+  for (const auto& c : cases) {
+    const auto r = runLogged(args + c.first);
+    EXPECT_EQ(r.code, 1) << c.first << "\n" << r.log;
+    EXPECT_CONTAINS(r.log, c.second);
+  }
+  EXPECT_FALSE(fs::exists(path("out")));
+}
+
+// Issue 16.9: an unwritable folder is reported before any method runs.
+TEST_F(CompareTool, UnwritableFolderIsReportedFirst)
+{
+  const auto r = runLogged(quote(cloud_) + " -out /proc/pcl_simplex_compare -methods poisson");
+  EXPECT_EQ(r.code, 1) << r.log;
+  EXPECT_CONTAINS(r.log, "cannot create the output folder '/proc/pcl_simplex_compare'");
+  EXPECT_EQ(r.log.find("Running"), std::string::npos) << r.log;
+}
+
+// Issue 16.7: killed (SIGTERM, SIGINT, even SIGKILL), the tool leaves no running child and no
+// partial output; before, the orphaned child went on and wrote poisson.ply.
+TEST_F(CompareTool, InterruptedRunLeavesNoChildAndNoPartialOutput)
+{
+  for (int sig : {SIGTERM, SIGINT, SIGKILL}) {
+    const std::string out = path("out" + std::to_string(sig));
+    const pid_t tool = spawn({PCL_SIMPLEX_SAMPLE, "-out", out, "-methods", "poisson", "-depth", "10", "-no_png"},
+                             path("log.txt"));
+    ASSERT_GT(tool, 0);
+    std::vector<pid_t> children;
+    ASSERT_TRUE(pcl_simplex::test::waitUntil(
+      [&] { return !(children = pcl_simplex::test::childProcesses(tool)).empty(); }, 60))
+      << readAll(path("log.txt"));
+    ::usleep(300000); // the child is reconstructing
+    ASSERT_EQ(kill(tool, sig), 0);
+    int status = 0;
+    ASSERT_EQ(waitpid(tool, &status, 0), tool);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status << " signal " << sig;
+    for (const pid_t child : children)
+      EXPECT_TRUE(pcl_simplex::test::waitUntil([&] { return !pcl_simplex::test::processAlive(child); }, 10))
+        << "child " << child << " survived signal " << sig;
+    ::usleep(500000); // a surviving child would write its mesh now
+    EXPECT_FALSE(fs::exists(out + "/poisson.ply")) << sig;
+    EXPECT_FALSE(fs::exists(out + "/results.md")) << sig;
+    for (const auto& e : fs::directory_iterator(out))
+      ADD_FAILURE() << "left in " << out << ": " << e.path().filename() << " (signal " << sig << ")";
+  }
 }

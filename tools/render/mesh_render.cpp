@@ -1,5 +1,6 @@
 #include "mesh_render.h"
 #include "display_connection.h"
+#include "interrupt.h"
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -424,6 +425,7 @@ writePngAtomically(const Image& image, const std::string& path, std::string* err
     if (fd < 0)
       return fail("cannot create " + tmp + ": " + std::strerror(errno));
     tmp = name.data();
+    const interrupt::RegisteredFile registered(tmp); // removed if the process is interrupted
     const mode_t mask = ::umask(0);
     ::umask(mask);
     ::fchmod(fd, 0666 & ~mask); // mkstemps creates 0600
