@@ -43,6 +43,26 @@ if(PCL_SIMPLEX_WITH_PCL)
     pcl_simplex_set_warnings(test_reconstruct_tool)
     gtest_discover_tests(test_reconstruct_tool TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
 
+    # The other tools as a user runs them (the ones built in this configuration).
+    add_executable(test_tools_cli tools/test_tools_cli.cpp)
+    target_link_libraries(test_tools_cli PRIVATE pcl_common pcl_io GTest::gtest_main)
+    target_compile_definitions(test_tools_cli PRIVATE
+      PCL_SIMPLEX_SHARED_DATA_DIR="${PCL_SIMPLEX_SHARED_DATA_DIR}"
+      PCL_SIMPLEX_FIGURE2_CUBE="$<TARGET_FILE:pcl_simplex_figure2_cube>"
+      PCL_SIMPLEX_EVALUATE="$<TARGET_FILE:pcl_simplex_evaluate>"
+      PCL_SIMPLEX_SPHERE_INFO="$<TARGET_FILE:pcl_simplex_sphere_info>")
+    add_dependencies(test_tools_cli pcl_simplex_figure2_cube pcl_simplex_evaluate pcl_simplex_sphere_info)
+    foreach(_tool pcl_simplex_perturb pcl_simplex_organized_bench pcl_simplex_fit_echo pcl_simplex_render_tool)
+      if(TARGET ${_tool})
+        string(TOUPPER ${_tool} _define)
+        string(REPLACE "PCL_SIMPLEX_" "" _define ${_define})
+        target_compile_definitions(test_tools_cli PRIVATE PCL_SIMPLEX_${_define}="$<TARGET_FILE:${_tool}>")
+        add_dependencies(test_tools_cli ${_tool})
+      endif()
+    endforeach()
+    pcl_simplex_set_warnings(test_tools_cli)
+    gtest_discover_tests(test_tools_cli TEST_PREFIX "tool." DISCOVERY_TIMEOUT 120)
+
     # The shared loaders and writer of the tools (tools/tool_io).
     add_executable(test_tool_io tools/test_tool_io.cpp)
     target_link_libraries(test_tool_io PRIVATE pcl_simplex_tool_io GTest::gtest_main)

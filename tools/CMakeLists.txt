@@ -28,10 +28,12 @@ if(PCL_SIMPLEX_WITH_PCL)
   pcl_simplex_set_warnings(pcl_simplex_reconstruct)
   install(TARGETS pcl_simplex_reconstruct EXPORT pcl_simplexTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-  # Robustness inputs (noise, outliers, analytic torus).
-  add_executable(pcl_simplex_perturb pcl_simplex_perturb.cpp)
-  target_link_libraries(pcl_simplex_perturb PRIVATE pcl_simplex pcl_simplex_tool_io)
-  pcl_simplex_set_warnings(pcl_simplex_perturb)
+  # Robustness inputs (noise, outliers, analytic torus); clouds written by pcl_simplex_io's saveCloudAtomic.
+  if(TARGET pcl_simplex_io)
+    add_executable(pcl_simplex_perturb pcl_simplex_perturb.cpp)
+    target_link_libraries(pcl_simplex_perturb PRIVATE pcl_simplex pcl_simplex_io pcl_simplex_tool_io)
+    pcl_simplex_set_warnings(pcl_simplex_perturb)
+  endif()
 
   # Paper Figure 2: metric adaptation on a cube.
   add_executable(pcl_simplex_figure2_cube pcl_simplex_figure2_cube.cpp)

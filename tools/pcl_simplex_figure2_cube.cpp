@@ -6,19 +6,45 @@
  *
  *  pcl_simplex_figure2_cube [-out DIR] [-points N] [-vertices V] */
 #include "tool_io.h"
+#include "tool_paths.h"
 
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/flann_closest_point.h>
 #include <pcl_simplex/mesh_conversion.h>
 
-#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
+using pcl_simplex::tools::OptionTable;
+using pcl_simplex::tools::Range;
+
 namespace {
+
+/** Everything the command line sets. */
+struct Settings
+{
+  std::string out;
+  int points = 60000;
+  int vertices = 2000;
+};
+
+/** The one place where the options are bound to their fields: help, parsing and ranges. */
+OptionTable
+makeOptions(Settings& s)
+{
+  OptionTable t("", "Paper Figure 2: a simplex mesh fitted to points on a cube with metric adaptation gamma 0,\n"
+                    "  0.15 and 0.20; prints the vertex density near the edges against the face interiors.");
+  t.text("-out", s.out, "DIR", "also write DIR/cube_gamma_<gamma>.ply (the folder is created when missing)")
+    .integer("-points", s.points, Range::closed(4, 100000000), "N", "points on the cube's surface")
+    .integer("-vertices", s.vertices, Range::closed(20, 5000000), "V",
+             "vertices of the initial sphere and of the result")
+    .note("Exit codes: 0 done; 1 bad arguments, unwritable -out folder or a failed fit.");
+  return t;
+}
 
 /** Points uniformly on the surface of [-1, 1]^3. */
 std::vector<pcl_simplex::Vec3>
@@ -63,41 +89,48 @@ edgeDistance(const pcl_simplex::Vec3& v)
 int
 main(int argc, char** argv)
 {
-  if (pcl::console::find_switch(argc, argv, "-h")) {
-    std::printf("Usage: %s [-out DIR] [-points N (60000)] [-vertices V (2000)]\n", argv[0]);
-    return 0;
+  Settings s;
+  OptionTable table = makeOptions(s);
+  std::vector<std::string> files;
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, files); code >= 0)
+    return code;
+  std::string error;
+  if (!s.out.empty() && !pcl_simplex::tools::prepareOutputFolder(s.out, error)) {
+    pcl::console::print_error("%s\n", error.c_str());
+    return 1;
   }
-  std::string out;
-  int n_points = 60000, vertices = 2000;
-  pcl::console::parse_argument(argc, argv, "-out", out);
-  pcl::console::parse_argument(argc, argv, "-points", n_points);
-  pcl::console::parse_argument(argc, argv, "-vertices", vertices);
-  const std::vector<pcl_simplex::Vec3> points = cubePoints(n_points, 1);
-  const pcl_simplex::FlannClosestPoint query(points);
-  // Band within 5 % of the edge length (2) of an edge: 0.1. Per face: 4 - 1.8^2 = 0.76.
-  const double band = 0.1, band_area = 6 * (4.0 - 1.8 * 1.8), interior_area = 6 * 1.8 * 1.8;
-  std::printf("| gamma | vertices | near edges (within 5 %%) | face interiors | density ratio edge / interior |\n");
-  std::printf("|---|---|---|---|---|\n");
-  for (double gamma : {0.0, 0.15, 0.20}) {
-    pcl_simplex::ReconstructionParams p;
-    p.initial_vertices = vertices;
-    p.max_vertices = vertices;
-    p.refine = 0.0;
-    p.gamma = gamma;
-    p.min_rigidity = 1;
-    const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, query, p);
-    int near = 0, inside = 0;
-    for (pcl_simplex::VertexId v : r.mesh.vertices())
-      (edgeDistance(r.mesh.position(v)) < band ? near : inside)++;
-    const double ratio = (near / band_area) / std::max(1e-12, inside / interior_area);
-    std::printf("| %.2f | %zu | %d | %d | %.2f |\n", gamma, r.mesh.numVertices(), near, inside, ratio);
-    if (!out.empty()) {
-      pcl::PolygonMesh mesh;
-      pcl_simplex::toPolygonMesh(r.mesh, true, mesh);
-      char name[64];
-      std::snprintf(name, sizeof(name), "/cube_gamma_%.2f.ply", gamma);
-      pcl_simplex::tools::saveMeshAtomically(out + name, mesh);
+  try {
+    const std::vector<pcl_simplex::Vec3> points = cubePoints(s.points, 1);
+    const pcl_simplex::FlannClosestPoint query(points);
+    // Band within 5 % of the edge length (2) of an edge: 0.1. Per face: 4 - 1.8^2 = 0.76.
+    const double band = 0.1, band_area = 6 * (4.0 - 1.8 * 1.8), interior_area = 6 * 1.8 * 1.8;
+    std::printf("| gamma | vertices | near edges (within 5 %%) | face interiors | density ratio edge / interior |\n");
+    std::printf("|---|---|---|---|---|\n");
+    for (double gamma : {0.0, 0.15, 0.20}) {
+      pcl_simplex::ReconstructionParams p;
+      p.initial_vertices = s.vertices;
+      p.max_vertices = s.vertices;
+      p.refine = 0.0;
+      p.gamma = gamma;
+      p.min_rigidity = 1;
+      const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, query, p);
+      int near = 0, inside = 0;
+      for (pcl_simplex::VertexId v : r.mesh.vertices())
+        (edgeDistance(r.mesh.position(v)) < band ? near : inside)++;
+      const double ratio = (near / band_area) / std::max(1e-12, inside / interior_area);
+      std::printf("| %.2f | %zu | %d | %d | %.2f |\n", gamma, r.mesh.numVertices(), near, inside, ratio);
+      if (!s.out.empty()) {
+        pcl::PolygonMesh mesh;
+        pcl_simplex::toPolygonMesh(r.mesh, true, mesh);
+        char name[64];
+        std::snprintf(name, sizeof(name), "/cube_gamma_%.2f.ply", gamma);
+        if (!pcl_simplex::tools::saveMeshAtomically(s.out + name, mesh))
+          return 1;
+      }
     }
+  } catch (const std::exception& e) {
+    pcl::console::print_error("The fit failed: %s\n", e.what());
+    return 1;
   }
   return 0;
 }
