@@ -44,7 +44,7 @@ install(TARGETS pcl_simplex_eval pcl_simplex_eval_io EXPORT pcl_simplexTargets
 if(PCL_SIMPLEX_BUILD_TOOLS)
   add_executable(pcl_simplex_evaluate ${_eval_root}/tools/pcl_simplex_evaluate.cpp)
   target_link_libraries(pcl_simplex_evaluate PRIVATE pcl_simplex_eval_io pcl_simplex_eval
-                        pcl_common pcl_io)
+                        pcl_simplex_tool_io pcl_common pcl_io) # tool_io: tools/CMakeLists.txt
   pcl_simplex_set_warnings(pcl_simplex_evaluate)
   install(TARGETS pcl_simplex_evaluate EXPORT pcl_simplexTargets
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,7 @@
 # Range-data input layer: Cyberware echo reader, scan merging, their tools and tests.
 # Included by the top-level CMakeLists.txt after find_package(PCL ... io features filters).
 # Owns: include/pcl_simplex/io, src/io, tools/pcl_cyberware2pcd.cpp,
-#       tools/pcl_simplex_merge_scans.cpp, tools/io_tool_args.h, test/io, test/fuzz.
+#       tools/pcl_simplex_merge_scans.cpp, test/io, test/fuzz.
 
 # ---------------------------------------------------------------------------
 # Library
@@ -34,7 +34,8 @@ install(TARGETS pcl_simplex_io EXPORT pcl_simplexTargets
 if(PCL_SIMPLEX_BUILD_TOOLS)
   foreach(_io_tool pcl_cyberware2pcd pcl_simplex_merge_scans)
     add_executable(${_io_tool} ${PROJECT_SOURCE_DIR}/tools/${_io_tool}.cpp)
-    target_link_libraries(${_io_tool} PRIVATE pcl_simplex_io pcl_common pcl_io)
+    # pcl_simplex_tool_io (tools/CMakeLists.txt): the option table and the output-path checks.
+    target_link_libraries(${_io_tool} PRIVATE pcl_simplex_io pcl_simplex_tool_io pcl_common pcl_io)
     pcl_simplex_set_warnings(${_io_tool})
   endforeach()
   install(TARGETS pcl_cyberware2pcd pcl_simplex_merge_scans EXPORT pcl_simplexTargets

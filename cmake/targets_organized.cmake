@@ -40,7 +40,8 @@ if(PCL_SIMPLEX_BUILD_TOOLS)
   add_executable(pcl_simplex_organized_bench ${PROJECT_SOURCE_DIR}/tools/pcl_simplex_organized_bench.cpp)
   # KdTree<PointXYZ> comes precompiled from pcl_search/pcl_kdtree (no kdtree_flann.hpp here).
   target_link_libraries(pcl_simplex_organized_bench PRIVATE
-    pcl_simplex_organized pcl_simplex_io pcl_simplex_core pcl_common pcl_io pcl_kdtree pcl_search)
+    pcl_simplex_organized pcl_simplex_io pcl_simplex_core pcl_simplex_tool_io pcl_common pcl_io pcl_kdtree
+    pcl_search) # pcl_simplex_tool_io: tools/CMakeLists.txt (option table, the guarded cloud loader)
   target_compile_definitions(pcl_simplex_organized_bench PRIVATE
     PCL_SIMPLEX_DEFAULT_ECHO="${PCL_SIMPLEX_SHARED_DATA_DIR}/cyberware_fran/fran_cut")
   pcl_simplex_set_warnings(pcl_simplex_organized_bench)

@@ -4,7 +4,8 @@
 /** \file pcl_cyberware2pcd.cpp
  * \brief Converts a Cyberware echo range file to an organized PointXYZ .pcd or .ply.
  */
-#include "io_tool_args.h"
+#include "tool_io.h"
+#include "tool_paths.h"
 
 #include <pcl_simplex/io/atomic_save.h>
 #include <pcl_simplex/io/cyberware_echo_cloud.h>
@@ -18,64 +19,33 @@
 
 using namespace pcl::console;
 
-namespace {
-
-const bool default_window = false;
-const bool default_binary = false;
-
-void
-printHelp(char** argv)
-{
-  print_error("Syntax is: %s input_echo output.{pcd,ply} <options>\n", argv[0]);
-  print_info("  input_echo is a Cyberware echo file with the portable ASCII header\n");
-  print_info("  ('Cyberware Digitizer Data', KEY=value lines, DATA=, big-endian int16 radii).\n");
-  print_info("  The output is organized: one row per latitude, one column per longitude,\n");
-  print_info("  NaN for voids, sensor origin on the cylinder axis.\n");
-  print_info("  where options are:\n");
-  print_info("                     -window = keep only the data window LTMIN..LTMAX x LGMIN..LGMAX"
-             " instead of the whole NLT x NLG grid (default: ");
-  print_value("%s", default_window ? "on" : "off");
-  print_info(")\n");
-  print_info("                     -binary = write binary PCD / binary PLY instead of ASCII (default: ");
-  print_value("%s", default_binary ? "binary" : "ascii");
-  print_info(")\n");
-  print_info("                     -h      = print this help and exit\n");
-}
-
-} // namespace
+using pcl_simplex::tools::OptionTable;
 
 /* ---[ */
 int
 main(int argc, char** argv)
 {
+  pcl_simplex::io::EchoReadOptions options;
+  bool binary = false;
+  OptionTable table("input_echo output.{pcd,ply}",
+                    "input_echo is a Cyberware echo file with the portable ASCII header\n"
+                    "  ('Cyberware Digitizer Data', KEY=value lines, DATA=, big-endian int16 radii).\n"
+                    "  The output is organized: one row per latitude, one column per longitude,\n"
+                    "  NaN for voids, sensor origin on the cylinder axis.");
+  table
+    .flag("-window", options.crop_to_window,
+          "keep only the data window LTMIN..LTMAX x LGMIN..LGMAX instead of the whole NLT x NLG grid")
+    .flag("-binary", binary, "write binary PCD / binary PLY instead of ASCII")
+    .positionals(2, 2)
+    .note("Exit codes: 0 written; 1 bad arguments, unreadable echo file or unwritable output (nothing written).");
+  std::vector<std::string> files;
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, files); code >= 0)
+    return code;
   print_info("Convert a Cyberware echo range file to an organized point cloud. For more "
              "information, use: %s -h\n",
              argv[0]);
-
-  if (find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv);
-    return 0;
-  }
-  std::vector<std::string> files;
-  std::string error;
-  if (!pcl_simplex::tools::splitArguments(
-          argc, argv, {"-window", "-binary"}, {}, files, error)) {
-    print_error("%s\n", error.c_str());
-    return -1;
-  }
-  if (files.size() != 2) {
-    printHelp(argv);
-    print_error("Need one input echo file and one output .pcd or .ply file (got %zu file "
-                "arguments).\n",
-                files.size());
-    return -1;
-  }
   const std::string& input = files[0];
   const std::string& output = files[1];
-
-  pcl_simplex::io::EchoReadOptions options;
-  options.crop_to_window = find_switch(argc, argv, "-window") || default_window;
-  const bool binary = find_switch(argc, argv, "-binary") || default_binary;
   print_info("Setting window to: ");
   print_value("%s\n", options.crop_to_window ? "on" : "off");
   print_info("Setting output format to: ");
@@ -83,6 +53,9 @@ main(int argc, char** argv)
 
   try {
     pcl_simplex::io::cloudFileFormat(output); // reject a bad extension before any work
+    std::string error;
+    if (!pcl_simplex::tools::checkOutputFile(output, {input}, error))
+      throw pcl_simplex::io::FileError(error);
 
     pcl::console::TicToc tt;
     tt.tic();
@@ -120,7 +93,7 @@ main(int argc, char** argv)
   catch (const std::exception& e) {
     print_info("\n");
     print_error("%s\n", e.what());
-    return -1;
+    return 1;
   }
   return 0;
 }

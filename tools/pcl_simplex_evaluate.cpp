@@ -4,92 +4,66 @@
  * topology of a reconstructed mesh; or the distance from a point cloud to a mesh.
  */
 
+#include "tool_io.h"
+
 #include <pcl_simplex/eval/evaluate.h>
 #include <pcl_simplex/eval/mesh_loading.h>
 #include <pcl_simplex/eval/report.h>
 
 #include <pcl/console/time.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
 using namespace pcl::console;
+using pcl_simplex::tools::OptionTable;
+using pcl_simplex::tools::Range;
 namespace eval = pcl_simplex::eval;
 
 namespace {
 
-const long long default_samples = 200000;
-const long long default_seed = 1;
-const int default_threads = 0;
-const double default_tolerance = 1e-9;
-
-void
-printHelp(const char* prog)
+/** Everything the command line sets. */
+struct Settings
 {
-  print_error("Syntax is: %s reconstruction.{ply,vtk,obj,stl} reference.{ply,vtk,obj,stl} "
-              "<options>\n",
-              prog);
-  print_error("       or: %s mesh.{ply,vtk,obj,stl} -cloud points.{pcd,ply} <options>\n", prog);
-  print_info("  where options are:\n");
-  print_info("                     -samples N  = surface samples per mesh (default: ");
-  print_value("%lld", default_samples);
-  print_info(")\n");
-  print_info("                     -seed S     = random seed; the reference uses S + 1 (default: ");
-  print_value("%lld", default_seed);
-  print_info(")\n");
-  print_info("                     -threads T  = OpenMP threads, 0 = all cores (default: ");
-  print_value("%d", default_threads);
-  print_info(")\n");
-  print_info("                     -cloud F    = distance-only mode: distances from the points of "
-             "F to the mesh, normalised by the cloud's bounding-box diagonal (default: off)\n");
-  print_info("                     -tolerance E = self-intersection tolerance as a fraction of the "
-             "mesh diagonal (default: ");
-  print_value("%g", default_tolerance);
-  print_info(")\n");
-  print_info("                     -json       = print one JSON object on stdout, progress on "
-             "stderr (default: off, human-readable table)\n");
-  print_info("                     -no_selfint = skip the self-intersection count (default: off)\n");
-  print_info("                     -no_topology = skip the topology of the reconstruction "
-             "(default: off)\n");
-  print_info("                     -no_weld    = keep vertices with identical coordinates apart "
-             "(default: off, they are merged)\n");
-  print_info("                     -h          = this help\n");
-  print_info("  All distances are point-to-triangle and divided by the reference's bounding-box "
-             "diagonal; F-scores at 0.5 %% and 1 %% of it.\n");
-}
+  long long samples = 200000;
+  long long seed = 1;
+  int threads = 0;
+  std::string cloud;
+  double tolerance = 1e-9;
+  bool json = false;
+  bool no_selfint = false;
+  bool no_topology = false;
+  bool no_weld = false;
+};
 
-bool
-parseInteger(const std::string& text, long long min_value, long long& value)
+/** The one place where the options are bound to their fields: help, parsing and ranges. */
+OptionTable
+makeOptions(Settings& s)
 {
-  if (text.empty())
-    return false;
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (errno != 0 || end == text.c_str() || *end != '\0' || v < min_value)
-    return false;
-  value = v;
-  return true;
-}
-
-bool
-parseReal(const std::string& text, double& value)
-{
-  if (text.empty())
-    return false;
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || end == text.c_str() || *end != '\0' || !(v >= 0.0))
-    return false;
-  value = v;
-  return true;
+  OptionTable t("reconstruction.{ply,vtk,obj,stl} reference.{ply,vtk,obj,stl}  |  mesh.{ply,vtk,obj,stl} "
+                "-cloud points.{pcd,ply}",
+                "Accuracy, completeness, Chamfer-L1, Hausdorff, HD95, normal consistency, F-scores and the\n"
+                "  topology of a reconstruction; or the distance from a point cloud to a mesh.");
+  t.integer("-samples", s.samples, Range::closed(1, 1e10), "N", "surface samples per mesh")
+    .integer("-seed", s.seed, Range::closed(0, 9007199254740992.0), "S", "random seed; the reference uses S + 1")
+    .integer("-threads", s.threads, Range::closed(0, 1024), "T", "OpenMP threads, 0 = all cores")
+    .text("-cloud", s.cloud, "F",
+          "distance-only mode: distances from the points of F to the mesh, normalised by\n"
+          "the cloud's bounding-box diagonal")
+    .defaultText("off")
+    .real("-tolerance", s.tolerance, Range::atLeast(0), "E",
+          "self-intersection tolerance as a fraction of the mesh diagonal")
+    .flag("-json", s.json, "print one JSON object on stdout, progress on stderr (else a table)")
+    .flag("-no_selfint", s.no_selfint, "skip the self-intersection count")
+    .flag("-no_topology", s.no_topology, "skip the topology of the reconstruction")
+    .flag("-no_weld", s.no_weld, "keep vertices with identical coordinates apart (else they are merged)")
+    .positionals(1, 2)
+    .note("All distances are point-to-triangle and divided by the reference's bounding-box diagonal;\n"
+          "  F-scores at 0.5 % and 1 % of it. Exit codes: 0 evaluated; 1 bad arguments or unreadable files.");
+  return t;
 }
 
 bool
@@ -99,12 +73,10 @@ loadMesh(FILE* log, const std::string& path, eval::Mesh& mesh, bool weld)
   tt.tic();
   print_highlight(log, "Loading ");
   print_value(log, "%s ", path.c_str());
-  std::string error;
   eval::MeshLoadInfo info;
-  if (!eval::loadMesh(path, mesh, &error, weld, &info)) {
+  if (!pcl_simplex::tools::loadEvalMesh(path, mesh, weld, &info)) {
     print_info(log, "\n");
     std::fflush(log);
-    print_error("Error: %s\n", error.c_str());
     return false;
   }
   print_info(log, "[done, ");
@@ -139,75 +111,32 @@ loadMesh(FILE* log, const std::string& path, eval::Mesh& mesh, bool weld)
 int
 main(int argc, char** argv)
 {
-  const bool json = find_switch(argc, argv, "-json");
-  FILE* log = json ? stderr : stdout;
+  Settings s;
+  OptionTable options_table = makeOptions(s);
+  std::vector<std::string> files;
+  if (const int code = pcl_simplex::tools::parseArguments(options_table, argc, argv, files); code >= 0)
+    return code;
+  FILE* log = s.json ? stderr : stdout;
   print_info(log,
              "Evaluate a reconstruction against a reference mesh (pcl_simplex::eval). For more "
              "information, use: %s -h\n",
              argv[0]);
-  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv[0]);
-    return (argc < 2) ? -1 : 0;
-  }
-
-  // Options with a value, switches, and positional file names.
-  const std::vector<std::string> valued = {"-samples", "-seed", "-threads", "-cloud",
-                                           "-tolerance"};
-  const std::vector<std::string> switches = {"-json", "-no_selfint", "-no_topology", "-no_weld"};
-  std::vector<std::string> files;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (std::find(valued.begin(), valued.end(), arg) != valued.end()) {
-      if (i + 1 >= argc) {
-        print_error("Error: option %s needs a value. Use -h for help.\n", arg.c_str());
-        return -1;
-      }
-      ++i;
-      continue;
-    }
-    if (std::find(switches.begin(), switches.end(), arg) != switches.end())
-      continue;
-    if (!arg.empty() && arg[0] == '-') {
-      print_error("Error: unknown option %s. Use -h for help.\n", arg.c_str());
-      return -1;
-    }
-    files.push_back(arg);
-  }
-
-  std::string text;
-  long long samples = default_samples, seed = default_seed, threads = default_threads;
-  double tolerance = default_tolerance;
-  if (parse_argument(argc, argv, "-samples", text) >= 0 && !parseInteger(text, 1, samples)) {
-    print_error("Error: -samples needs a positive integer, got '%s'.\n", text.c_str());
-    return -1;
-  }
-  if (parse_argument(argc, argv, "-seed", text) >= 0 && !parseInteger(text, 0, seed)) {
-    print_error("Error: -seed needs a non-negative integer, got '%s'.\n", text.c_str());
-    return -1;
-  }
-  if (parse_argument(argc, argv, "-threads", text) >= 0 && !parseInteger(text, 0, threads)) {
-    print_error("Error: -threads needs a non-negative integer, got '%s'.\n", text.c_str());
-    return -1;
-  }
-  if (parse_argument(argc, argv, "-tolerance", text) >= 0 && !parseReal(text, tolerance)) {
-    print_error("Error: -tolerance needs a non-negative number, got '%s'.\n", text.c_str());
-    return -1;
-  }
-  std::string cloud_path;
-  const bool cloud_mode = parse_argument(argc, argv, "-cloud", cloud_path) >= 0;
-  const bool weld = !find_switch(argc, argv, "-no_weld");
-  const bool with_topology = !find_switch(argc, argv, "-no_topology");
+  const bool cloud_mode = options_table.given("-cloud");
+  const std::string& cloud_path = s.cloud;
+  const bool weld = !s.no_weld;
+  const bool with_topology = !s.no_topology;
+  const long long samples = s.samples, seed = s.seed, threads = s.threads;
 
   if (cloud_mode && files.size() != 1) {
     print_error("Error: with -cloud give exactly one mesh file (got %zu). Use -h for help.\n",
                 files.size());
-    return -1;
+    return 1;
   }
   if (!cloud_mode && files.size() != 2) {
     print_error("Error: need a reconstruction and a reference mesh file (got %zu). Use -h for "
                 "help.\n",
                 files.size());
-    return -1;
+    return 1;
   }
 
   eval::EvaluationOptions options;
@@ -215,13 +144,13 @@ main(int argc, char** argv)
   options.seed = static_cast<std::uint64_t>(seed);
   options.threads = static_cast<int>(threads);
   eval::TopologyOptions topology_options;
-  topology_options.self_intersections = !find_switch(argc, argv, "-no_selfint");
-  topology_options.self_intersection_tolerance = tolerance;
+  topology_options.self_intersections = !s.no_selfint;
+  topology_options.self_intersection_tolerance = s.tolerance;
   topology_options.threads = options.threads;
 
   eval::Mesh reconstruction;
   if (!loadMesh(log, files[0], reconstruction, weld))
-    return -1;
+    return 1;
 
   pcl::console::TicToc tt;
   eval::JsonObject out;
@@ -236,7 +165,7 @@ main(int argc, char** argv)
       print_info(log, "\n");
       std::fflush(log);
       print_error("Error: %s\n", error.c_str());
-      return -1;
+      return 1;
     }
     print_info(log, "[done, ");
     print_value(log, "%g", tt.toc());
@@ -252,7 +181,7 @@ main(int argc, char** argv)
       print_info(log, "\n");
       std::fflush(log);
       print_error("Error: %s\n", distance.error.c_str());
-      return -1;
+      return 1;
     }
     print_info(log, "[done, ");
     print_value(log, "%g", tt.toc());
@@ -265,7 +194,7 @@ main(int argc, char** argv)
   else {
     eval::Mesh reference;
     if (!loadMesh(log, files[1], reference, weld))
-      return -1;
+      return 1;
     tt.tic();
     print_highlight(log, "Computing distances (");
     print_value(log, "%lld", samples);
@@ -276,7 +205,7 @@ main(int argc, char** argv)
       print_info(log, "\n");
       std::fflush(log);
       print_error("Error: %s\n", comparison.error.c_str());
-      return -1;
+      return 1;
     }
     print_info(log, "[done, ");
     print_value(log, "%g", tt.toc());
@@ -299,7 +228,7 @@ main(int argc, char** argv)
     table += eval::formatTable(topology);
   }
 
-  if (json)
+  if (s.json)
     std::printf("%s\n", out.str().c_str());
   else
     std::printf("%s", table.c_str());

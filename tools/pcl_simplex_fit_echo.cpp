@@ -8,6 +8,7 @@
  *        (2) the same, then adapted (gamma 0.06) and refined to about 1,700 vertices, kd-tree;
  *        (3) as (2) with the cylindrical projection query (kd-tree fallback for far queries). */
 #include "tool_io.h"
+#include "tool_paths.h"
 
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/triangulation.h>
@@ -17,12 +18,14 @@
 #include <pcl_simplex/io/organized_closest_point.h>
 #include <pcl_simplex/mesh_conversion.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
+
+using pcl_simplex::tools::OptionTable;
 
 namespace {
 
@@ -34,6 +37,7 @@ struct Row
   double seconds, mean, p95;
 };
 
+/** One fit; throws when the mesh cannot be written to out ("" = not written). */
 Row
 fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_simplex::ClosestPointQuery& query,
     const pcl_simplex::ReconstructionParams& params, const std::string& out)
@@ -53,7 +57,8 @@ fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_si
   if (!out.empty()) {
     pcl::PolygonMesh pm;
     pcl_simplex::toPolygonMesh(r.mesh, false, pm);
-    pcl_simplex::tools::saveMeshAtomically(out, pm);
+    if (!pcl_simplex::tools::saveMeshAtomically(out, pm))
+      throw std::runtime_error("cannot write " + out);
   }
   return {name, r.mesh.numVertices(), r.iterations, seconds, d.distance.mean, d.distance.p95};
 }
@@ -63,15 +68,25 @@ fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_si
 int
 main(int argc, char** argv)
 {
-  if (pcl::console::find_switch(argc, argv, "-h")) {
-    std::printf("Usage: %s [echo_file (default: %s)] [-out DIR]\n", argv[0], PCL_SIMPLEX_DEFAULT_ECHO);
-    return 0;
+  std::string out_dir;
+  OptionTable table("[echo_file]", std::string("Paper Figure 4 on a Cyberware echo scan (default: ") +
+                                     PCL_SIMPLEX_DEFAULT_ECHO + "), kd-tree and cylindrical O(1) query.");
+  table.text("-out", out_dir, "DIR", "also write DIR/fran_before.ply, fran_after.ply, fran_after_organized.ply")
+    .positionals(0, 1)
+    .note("Exit codes: 0 done; 1 bad arguments, unreadable echo file, unwritable -out folder or a failed fit.");
+  std::vector<std::string> files;
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, files); code >= 0)
+    return code;
+  const std::string path = files.empty() ? std::string(PCL_SIMPLEX_DEFAULT_ECHO) : files[0];
+  auto file = [&](const char* n) { return out_dir.empty() ? std::string() : out_dir + "/" + n; };
+  std::string error;
+  if (!out_dir.empty() &&
+      (!pcl_simplex::tools::prepareOutputFolder(out_dir, error) ||
+       !pcl_simplex::tools::checkNotAnOutput(
+         path, {file("fran_before.ply"), file("fran_after.ply"), file("fran_after_organized.ply")}, error))) {
+    pcl::console::print_error("%s\n", error.c_str());
+    return 1;
   }
-  std::string path = PCL_SIMPLEX_DEFAULT_ECHO, out_dir;
-  pcl::console::parse_argument(argc, argv, "-out", out_dir);
-  for (int i = 1; i < argc; ++i)
-    if (argv[i][0] != '-' && (i == 1 || std::string(argv[i - 1]) != "-out"))
-      path = argv[i];
   try {
     pcl_simplex::io::EchoReadOptions options;
     options.crop_to_window = true;
@@ -92,7 +107,6 @@ main(int argc, char** argv)
     after.gamma = 0.06;
     after.refine = 0.002;
     after.refine_passes = 20;
-    auto file = [&](const char* n) { return out_dir.empty() ? std::string() : out_dir + "/" + n; };
     const Row rows[] = {
         fit("720-vertex sphere, no adaptation (kd-tree)", points, *kdtree, before, file("fran_before.ply")),
         fit("adapted (gamma 0.06) and refined (kd-tree)", points, *kdtree, after, file("fran_after.ply")),

@@ -4,7 +4,8 @@
 /** \file pcl_simplex_merge_scans.cpp
  * \brief Merges the registered PLY range scans of a Stanford .conf file into one cloud.
  */
-#include "io_tool_args.h"
+#include "tool_io.h"
+#include "tool_paths.h"
 
 #include <pcl_simplex/io/atomic_save.h>
 #include <pcl_simplex/io/io_errors.h>
@@ -21,40 +22,38 @@ using namespace pcl::console;
 
 namespace {
 
-const int default_every = 1;
-const double default_leaf = 0.0;
-const bool default_normals = false;
-const int default_k = 20;
-const bool default_ascii = false;
+using pcl_simplex::tools::OptionTable;
+using pcl_simplex::tools::Range;
 
-void
-printHelp(char** argv)
+/** Everything the command line sets. */
+struct Settings
 {
-  print_error("Syntax is: %s scans.conf output.{pcd,ply} <options>\n", argv[0]);
-  print_info("  scans.conf lists 'bmesh file tx ty tz qx qy qz qw' lines (paths relative to the\n");
-  print_info("  .conf folder); each PLY scan is posed as world = R(q)^T * p + t and the finite\n");
-  print_info("  points are concatenated in file order.\n");
-  print_info("  where options are:\n");
-  print_info("                     -every K  = keep every K-th point of the concatenated finite "
-             "points (default: ");
-  print_value("%d", default_every);
-  print_info(", all points)\n");
-  print_info("                     -leaf S   = voxel-grid downsampling with leaf size S metres, "
-             "instead of -every (default: ");
-  print_value("%g", default_leaf);
-  print_info(", off)\n");
-  print_info("                     -normals  = estimate normals per scan, oriented toward that "
-             "scan's sensor; output PointNormal (default: ");
-  print_value("%s", default_normals ? "on" : "off");
-  print_info(")\n");
-  print_info("                     -k N      = neighbours for the normal estimation, >= 3 "
-             "(default: ");
-  print_value("%d", default_k);
-  print_info(")\n");
-  print_info("                     -ascii    = write ASCII PCD / PLY instead of binary (default: ");
-  print_value("%s", default_ascii ? "ascii" : "binary");
-  print_info(")\n");
-  print_info("                     -h        = print this help and exit\n");
+  pcl_simplex::io::ScanMergeOptions merge; // every, leaf_size, k_neighbours
+  bool normals = false;
+  bool ascii = false;
+};
+
+/** The one place where the options are bound to their fields: help, parsing and ranges. */
+OptionTable
+makeOptions(Settings& s)
+{
+  s.merge.every = 1;
+  s.merge.leaf_size = 0.0;
+  s.merge.k_neighbours = 20;
+  OptionTable t("scans.conf output.{pcd,ply}",
+                "scans.conf lists 'bmesh file tx ty tz qx qy qz qw' lines (paths relative to the\n"
+                "  .conf folder); each PLY scan is posed as world = R(q)^T * p + t and the finite\n"
+                "  points are concatenated in file order.");
+  t.integer("-every", s.merge.every, Range::atLeast(1), "K", "keep every K-th point of the concatenated finite points")
+    .real("-leaf", s.merge.leaf_size, Range::above(0), "S",
+          "voxel-grid downsampling with leaf size S metres, instead of -every")
+    .defaultText("0, off")
+    .flag("-normals", s.normals, "estimate normals per scan, oriented toward that scan's sensor; output PointNormal")
+    .integer("-k", s.merge.k_neighbours, Range::closed(3, 10000), "N", "neighbours for the normal estimation")
+    .flag("-ascii", s.ascii, "write ASCII PCD / PLY instead of binary")
+    .positionals(2, 2)
+    .note("Exit codes: 0 written; 1 bad arguments, unreadable scans or unwritable output (nothing written).");
+  return t;
 }
 
 template <typename PointT>
@@ -113,48 +112,20 @@ run(const std::vector<pcl_simplex::io::ScanPose>& poses,
 int
 main(int argc, char** argv)
 {
+  Settings s;
+  OptionTable table = makeOptions(s);
+  std::vector<std::string> files;
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, files); code >= 0)
+    return code;
   print_info("Merge registered range scans of a Stanford .conf into one cloud. For more "
              "information, use: %s -h\n",
              argv[0]);
-
-  if (find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv);
-    return 0;
-  }
-  std::vector<std::string> files;
-  std::string error;
-  if (!pcl_simplex::tools::splitArguments(argc,
-                                          argv,
-                                          {"-normals", "-ascii"},
-                                          {"-every", "-leaf", "-k"},
-                                          files,
-                                          error)) {
-    print_error("%s\n", error.c_str());
-    return -1;
-  }
-  if (files.size() != 2) {
-    printHelp(argv);
-    print_error("Need one input .conf file and one output .pcd or .ply file (got %zu file "
-                "arguments).\n",
-                files.size());
-    return -1;
-  }
   const std::string& conf = files[0];
   const std::string& output = files[1];
-
-  pcl_simplex::io::ScanMergeOptions options;
-  options.every = default_every;
-  options.leaf_size = default_leaf;
-  options.k_neighbours = default_k;
-  if (!pcl_simplex::tools::optionValue(argc, argv, "-every", options.every, error) ||
-      !pcl_simplex::tools::optionValue(argc, argv, "-leaf", options.leaf_size, error) ||
-      !pcl_simplex::tools::optionValue(argc, argv, "-k", options.k_neighbours, error)) {
-    print_error("%s\n", error.c_str());
-    return -1;
-  }
-  const bool normals = find_switch(argc, argv, "-normals") || default_normals;
-  const bool binary = !(find_switch(argc, argv, "-ascii") || default_ascii);
-  if (find_switch(argc, argv, "-k") && !normals)
+  const pcl_simplex::io::ScanMergeOptions& options = s.merge;
+  const bool normals = s.normals;
+  const bool binary = !s.ascii;
+  if (table.given("-k") && !normals)
     print_warn("-k has no effect without -normals\n");
 
   print_info("Setting every to: ");
@@ -170,18 +141,11 @@ main(int argc, char** argv)
 
   try {
     pcl_simplex::io::cloudFileFormat(output); // reject a bad extension before any work
-    // Same checks mergeScans() does, before the (slow) scan loading.
-    if (options.every < 1)
-      throw pcl_simplex::io::ParameterError("-every " + std::to_string(options.every) +
-                                            " (expected an integer >= 1)");
-    if (find_switch(argc, argv, "-leaf") && !(options.leaf_size > 0.0))
-      throw pcl_simplex::io::ParameterError("-leaf " + std::to_string(options.leaf_size) +
-                                            " (expected a size > 0 metres)");
-    if (options.leaf_size > 0.0 && find_switch(argc, argv, "-every"))
+    if (table.given("-every") && table.given("-leaf"))
       throw pcl_simplex::io::ParameterError("-every and -leaf are exclusive (expected one)");
-    if (normals && options.k_neighbours < 3)
-      throw pcl_simplex::io::ParameterError("-k " + std::to_string(options.k_neighbours) +
-                                            " (expected an integer >= 3)");
+    std::string error;
+    if (!pcl_simplex::tools::checkOutputFile(output, {conf}, error))
+      throw pcl_simplex::io::FileError(error);
 
     pcl::console::TicToc tt;
     tt.tic();
@@ -193,6 +157,9 @@ main(int argc, char** argv)
     print_info(" ms : ");
     print_value("%zu", poses.size());
     print_info(" scans]\n");
+    for (const auto& pose : poses) // the output never replaces a scan
+      if (!pcl_simplex::tools::checkNotAnOutput(pose.path, {output}, error))
+        throw pcl_simplex::io::FileError(error);
 
     if (normals)
       return run<pcl::PointNormal>(poses, options, output, binary);
@@ -201,6 +168,6 @@ main(int argc, char** argv)
   catch (const std::exception& e) {
     print_info("\n");
     print_error("%s\n", e.what());
-    return -1;
+    return 1;
   }
 }

@@ -5,20 +5,19 @@
  *        optionally on organized PCD/PLY clouds (pinhole fit, then the pinhole path).
  *
  * Queries: valid samples displaced along uniformly random directions by a uniformly random
- * length in [0, --displacement]. Timing: single thread, the whole query set after a warm-up pass,
- * best of --repeat runs. KdTreeFLANN's single-point query opens an OpenMP region per call; it is
+ * length in [0, -displacement]. Timing: single thread, the whole query set after a warm-up pass,
+ * best of -repeat runs. KdTreeFLANN's single-point query opens an OpenMP region per call; it is
  * measured as is (set OMP_NUM_THREADS to compare).
  */
+#include "tool_io.h"
+
 #include <pcl_simplex/io/cyberware_echo.h>
 #include <pcl_simplex/io/cyberware_echo_cloud.h>
 #include <pcl_simplex/io/organized_closest_point.h>
 #include <pcl_simplex/io/organized_query_factory.h>
 #include <pcl_simplex/search_closest_point.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/organized.h>
 
@@ -39,21 +38,39 @@ using pcl_simplex::io::OrganizedGridClosestPoint;
 
 namespace {
 
-void
-usage(const char* argv0)
+/** Everything the command line sets. */
+struct Settings
 {
-  std::printf(
-      "Usage: %s [options]\n"
-      "  --echo <file>          Cyberware echo file (default: the shared fran_cut)\n"
-      "  --crop                 keep only the LT/LG data window of the echo file\n"
-      "  --cloud <file>         also fit and benchmark an organized .pcd/.ply cloud (repeatable)\n"
-      "  --queries <n>          number of queries (default 100000)\n"
-      "  --displacement <m>     largest query displacement in metres (default 0.003)\n"
-      "  --max-distance <m,...> search radii D in metres (default 0.003,0.01)\n"
-      "  --radius <r,...>       window radii of the organized path (default 3,5)\n"
-      "  --repeat <n>           timing runs, best taken (default 3)\n"
-      "  --seed <n>             random seed (default 1)\n",
-      argv0);
+  std::string echo = PCL_SIMPLEX_DEFAULT_ECHO;
+  bool crop = false;
+  std::vector<std::string> clouds;
+  int queries = 100000;
+  double displacement = 0.003;
+  std::vector<double> max_distance{0.003, 0.01};
+  std::vector<int> radius{3, 5};
+  int repeat = 3;
+  int seed = 1;
+};
+
+/** The one place where the options are bound to their fields: help, parsing and ranges. */
+pcl_simplex::tools::OptionTable
+makeOptions(Settings& s)
+{
+  using pcl_simplex::tools::Range;
+  pcl_simplex::tools::OptionTable t("", "O(1) organized closest point against pcl::search::KdTree on a Cyberware "
+                                        "echo scan\n  and on organized .pcd/.ply clouds.");
+  t.text("-echo", s.echo, "file", "Cyberware echo file")
+    .flag("-crop", s.crop, "keep only the LT/LG data window of the echo file")
+    .texts("-cloud", s.clouds, "file", "also fit and benchmark an organized .pcd/.ply cloud")
+    .integer("-queries", s.queries, Range::closed(1, 100000000), "n", "number of queries")
+    .real("-displacement", s.displacement, Range::atLeast(0), "m", "largest query displacement in metres")
+    .reals("-max_distance", s.max_distance, 0, Range::above(0), "m,...", "search radii D in metres")
+    .integers("-radius", s.radius, 0, Range::closed(0, pcl_simplex::io::ORGANIZED_MAX_WINDOW_RADIUS_LIMIT), "r,...",
+              "window radii of the organized path")
+    .integer("-repeat", s.repeat, Range::closed(1, 1000), "n", "timing runs, best taken")
+    .integer("-seed", s.seed, Range::closed(0, 2147483647), "n", "random seed")
+    .note("Exit codes: 0 done; 1 bad arguments, an unreadable echo file or cloud.");
+  return t;
 }
 
 std::vector<Vec3>
@@ -239,30 +256,6 @@ benchmark(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
   }
 }
 
-std::vector<double>
-parseDoubles(const std::string& s)
-{
-  std::vector<double> v;
-  std::size_t pos = 0;
-  while (pos <= s.size()) {
-    const std::size_t comma = s.find(',', pos);
-    const std::string item = s.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    if (!item.empty())
-      v.push_back(std::stod(item));
-    if (comma == std::string::npos)
-      break;
-    pos = comma + 1;
-  }
-  return v;
-}
-
-bool
-loadCloud(const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud)
-{
-  const bool ply = path.size() > 4 && path.compare(path.size() - 4, 4, ".ply") == 0;
-  return (ply ? pcl::io::loadPLYFile(path, cloud) : pcl::io::loadPCDFile(path, cloud)) == 0;
-}
-
 void
 reportFit(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud,
           const pcl_simplex::io::PinholeFit& fit)
@@ -391,39 +384,24 @@ reportLinearModels(const pcl::PointCloud<pcl::PointXYZ>& cloud)
 int
 main(int argc, char** argv)
 {
-  if (pcl::console::find_switch(argc, argv, "-h") || pcl::console::find_switch(argc, argv, "--help")) {
-    usage(argv[0]);
-    return 0;
+  Settings s;
+  pcl_simplex::tools::OptionTable table = makeOptions(s);
+  std::vector<std::string> files;
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, files); code >= 0)
+    return code;
+  // Every cloud is read before the (long) echo benchmark: an unreadable one is reported first.
+  std::vector<pcl::PointCloud<pcl::PointXYZ>::Ptr> clouds;
+  for (const std::string& path : s.clouds) {
+    clouds.emplace_back(new pcl::PointCloud<pcl::PointXYZ>);
+    if (!pcl_simplex::tools::loadPointXYZ(path, *clouds.back()))
+      return 1;
   }
-  std::string echo_path = std::string(PCL_SIMPLEX_DEFAULT_ECHO);
-  pcl::console::parse_argument(argc, argv, "--echo", echo_path);
-  const bool crop = pcl::console::find_switch(argc, argv, "--crop");
-  int n_queries = 100000, repeat = 3, seed = 1;
-  double displacement = 0.003;
-  std::string d_list = "0.003,0.01", r_list = "3,5";
-  pcl::console::parse_argument(argc, argv, "--queries", n_queries);
-  pcl::console::parse_argument(argc, argv, "--repeat", repeat);
-  pcl::console::parse_argument(argc, argv, "--seed", seed);
-  pcl::console::parse_argument(argc, argv, "--displacement", displacement);
-  pcl::console::parse_argument(argc, argv, "--max-distance", d_list);
-  pcl::console::parse_argument(argc, argv, "--radius", r_list);
-  std::vector<std::string> clouds;
-  pcl::console::parse_multiple_arguments(argc, argv, "--cloud", clouds);
-  if (n_queries < 1 || repeat < 1 || !(displacement >= 0.0)) {
-    pcl::console::print_error("Invalid --queries, --repeat or --displacement.\n");
-    return 1;
-  }
-  std::vector<double> radii_d;
-  std::vector<int> radii;
-  try {
-    radii_d = parseDoubles(d_list);
-    for (const double r : parseDoubles(r_list))
-      radii.push_back(static_cast<int>(r));
-  }
-  catch (const std::exception&) {
-    pcl::console::print_error("Invalid --max-distance or --radius list.\n");
-    return 1;
-  }
+  const std::string& echo_path = s.echo;
+  const bool crop = s.crop;
+  const int n_queries = s.queries, repeat = s.repeat, seed = s.seed;
+  const double displacement = s.displacement;
+  const std::vector<double>& radii_d = s.max_distance;
+  const std::vector<int>& radii = s.radius;
   const char* omp = std::getenv("OMP_NUM_THREADS");
   std::printf("pcl_simplex_organized_bench: single-threaded queries, OMP_NUM_THREADS=%s\n",
               omp ? omp : "(unset)");
@@ -455,12 +433,9 @@ main(int argc, char** argv)
         static_cast<unsigned>(seed));
 
     // ---------------------------------------------------------------- organized clouds
-    for (const std::string& path : clouds) {
-      pcl::PointCloud<pcl::PointXYZ>::Ptr c(new pcl::PointCloud<pcl::PointXYZ>);
-      if (!loadCloud(path, *c)) {
-        pcl::console::print_error("Cannot load %s\n", path.c_str());
-        continue;
-      }
+    for (std::size_t k = 0; k < clouds.size(); ++k) {
+      const std::string& path = s.clouds[k];
+      const pcl::PointCloud<pcl::PointXYZ>::Ptr& c = clouds[k];
       pcl_simplex::io::PinholeFit fit;
       std::unique_ptr<pcl_simplex::io::PinholeGridClosestPoint> org;
       if (c->isOrganized())

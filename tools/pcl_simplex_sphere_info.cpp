@@ -1,5 +1,7 @@
 /** \file pcl_simplex_sphere_info.cpp
  *  \brief Core demo: build a geodesic simplex sphere and print its topology and geometry statistics. */
+#include "options.h"
+
 #include <pcl_simplex/core/builders.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/geometry.h>
@@ -7,38 +9,30 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
+#include <vector>
 
 int
 main(int argc, char** argv)
 {
   int n = 6;
   double radius = 1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("Usage: %s [-n N (default 6)] [-radius R (default 1)]\n"
-                  "Builds a geodesic simplex sphere of 20 N^2 vertices and prints its geometry.\n",
-                  argv[0]);
-      return 0;
-    }
-    if ((a == "-n" || a == "-radius") && i + 1 < argc) {
-      char* end = nullptr;
-      const double value = std::strtod(argv[++i], &end);
-      if (end == argv[i] || *end != '\0') {
-        std::fprintf(stderr, "Error: %s expects a number, got '%s'\n", a.c_str(), argv[i]);
-        return 1;
-      }
-      if (a == "-n")
-        n = static_cast<int>(value);
-      else
-        radius = value;
-    }
-    else {
-      std::fprintf(stderr, "Error: unknown argument '%s' (see -h)\n", a.c_str());
-      return 1;
-    }
+  pcl_simplex::tools::OptionTable table("", "Builds a geodesic simplex sphere of 20 N^2 vertices and prints its "
+                                            "geometry (no PCL).");
+  table.integer("-n", n, pcl_simplex::tools::Range::closed(1, 500), "N", "subdivision: 20 N^2 vertices")
+    .real("-radius", radius, pcl_simplex::tools::Range::above(0), "R", "radius")
+    .note("Exit codes: 0 valid sphere; 1 bad arguments; 2 the sphere fails validation.");
+  std::vector<std::string> files;
+  std::string error;
+  switch (table.parse(argc, argv, files, error)) {
+  case pcl_simplex::tools::OptionTable::Status::Help:
+    std::printf("%s", table.help(argv[0]).c_str());
+    return 0;
+  case pcl_simplex::tools::OptionTable::Status::Error:
+    std::fprintf(stderr, "Error: %s\n", error.c_str());
+    return 1;
+  case pcl_simplex::tools::OptionTable::Status::Ok:
+    break;
   }
   try {
     const pcl_simplex::SimplexMesh mesh = pcl_simplex::geodesicSphere(n, radius);

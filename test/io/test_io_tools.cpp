@@ -3,6 +3,7 @@
  *        argument errors and bad input give a non-zero exit and no output file.
  */
 #include "echo_test_file.h"
+#include "../tools/tool_test_util.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -24,6 +25,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using pcl_simplex::test::quote;
+
 const std::string CYBERWARE2PCD = PCL_SIMPLEX_CYBERWARE2PCD;
 const std::string MERGE_SCANS = PCL_SIMPLEX_MERGE_SCANS;
 
@@ -31,19 +34,6 @@ std::string
 bunnyConf()
 {
   return std::string(PCL_SIMPLEX_SHARED_DATA_DIR) + "/stanford_bunny/data/bun.conf";
-}
-
-std::string
-quote(const std::string& s)
-{
-  std::string out = "'";
-  for (const char c : s) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
-  }
-  return out + "'";
 }
 
 std::string
@@ -55,61 +45,27 @@ readText(const fs::path& path)
   return s.str();
 }
 
-/** A fresh folder per test; removed afterwards. */
-class ToolTest : public ::testing::Test
+/** A fresh folder per test (pcl_simplex::test::ToolDir) holding a small echo file. */
+class ToolTest : public pcl_simplex::test::ToolDir
 {
 protected:
   void
   SetUp() override
   {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("pcl_simplex_io_tools_" + std::to_string(::getpid()) +
-                                        "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    good_echo_ = (dir_ / "good.echo").string();
+    ToolDir::SetUp();
+    good_echo_ = path("good.echo");
     pcl_simplex::test::writeFile(good_echo_, pcl_simplex::test::smallCylindricalEcho().bytes());
-  }
-
-  void
-  TearDown() override
-  {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
 
   /** Runs \a tool with \a args (already quoted), returns the exit status; output in log_. */
   int
   run(const std::string& tool, const std::string& args)
   {
-    const fs::path log = dir_ / "log.txt";
-    const std::string command = quote(tool) + " " + args + " > " + quote(log.string()) + " 2>&1";
-    const int status = std::system(command.c_str());
-    log_ = readText(log);
-    fs::remove(log);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    const pcl_simplex::test::ToolRun r = pcl_simplex::test::runTool(tool, args);
+    log_ = r.log;
+    return r.code;
   }
 
-  /** Files left in the test folder other than the ones we created. */
-  std::vector<std::string>
-  leftovers(const std::vector<std::string>& expected)
-  {
-    std::vector<std::string> out;
-    for (const auto& entry : fs::directory_iterator(dir_)) {
-      const std::string name = entry.path().filename().string();
-      if (std::find(expected.begin(), expected.end(), name) == expected.end())
-        out.push_back(name);
-    }
-    return out;
-  }
-
-  std::string
-  path(const std::string& name) const
-  {
-    return (dir_ / name).string();
-  }
-
-  fs::path dir_;
   std::string good_echo_;
   std::string log_;
 };
@@ -142,6 +98,25 @@ TEST_F(Cyberware2Pcd, ArgumentErrors)
   EXPECT_NE(log_.find("expected .pcd or .ply"), std::string::npos) << log_;
   EXPECT_NE(run(CYBERWARE2PCD, quote(good_echo_) + " " + quote(path("no/such/dir/out.pcd"))), 0);
   EXPECT_TRUE(leftovers({"good.echo"}).empty());
+}
+
+// Issue 16.5: the output never replaces the input, however it is spelled.
+TEST_F(Cyberware2Pcd, OutputEqualToTheInputIsRefused)
+{
+  pcl_simplex::test::writeFile(path("scan.pcd"), pcl_simplex::test::smallCylindricalEcho().bytes());
+  const std::string before = readText(path("scan.pcd"));
+  EXPECT_EQ(run(CYBERWARE2PCD, quote(path("scan.pcd")) + " " + quote((dir_ / "." / "scan.pcd").string())), 1);
+  EXPECT_NE(log_.find("refusing to replace an input"), std::string::npos) << log_;
+  EXPECT_EQ(readText(path("scan.pcd")), before);
+  EXPECT_TRUE(leftovers({"good.echo", "scan.pcd"}).empty());
+}
+
+// Issue 16.9: an unwritable output is reported before the input is read.
+TEST_F(Cyberware2Pcd, UnwritableOutputIsReportedFirst)
+{
+  EXPECT_EQ(run(CYBERWARE2PCD, quote(good_echo_) + " /proc/out.pcd"), 1);
+  EXPECT_NE(log_.find("cannot create a file in '/proc'"), std::string::npos) << log_;
+  EXPECT_EQ(log_.find("Loading"), std::string::npos) << log_;
 }
 
 TEST_F(Cyberware2Pcd, BadInputLeavesNoOutput)
@@ -248,9 +223,13 @@ TEST_F(MergeScans, ArgumentErrorsLeaveNoOutput)
   EXPECT_NE(run(MERGE_SCANS, ""), 0);
   EXPECT_NE(run(MERGE_SCANS, conf), 0);
   EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -every 0"), 0);
-  EXPECT_NE(log_.find("-every 0 (expected an integer >= 1)"), std::string::npos) << log_;
+  EXPECT_NE(log_.find("-every 0: out of range (expected an integer >= 1)"), std::string::npos) << log_;
   EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -every ten"), 0);
-  EXPECT_NE(log_.find("invalid value 'ten'"), std::string::npos) << log_;
+  EXPECT_NE(log_.find("-every ten: not an integer"), std::string::npos) << log_;
+  EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -every 2.5"), 0); // was truncated to 2
+  EXPECT_NE(log_.find("-every 2.5: not an integer"), std::string::npos) << log_;
+  EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -k 1e3 -normals"), 0);
+  EXPECT_NE(log_.find("-k 1e3: not an integer"), std::string::npos) << log_;
   EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -every"), 0);
   EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -leaf -0.01"), 0);
   EXPECT_NE(run(MERGE_SCANS, conf + " " + quote(out) + " -every 10 -leaf 0.01"), 0);
@@ -275,6 +254,20 @@ TEST_F(MergeScans, ArgumentErrorsLeaveNoOutput)
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(
       leftovers({"good.echo", "bad.conf", "garbled.conf", "notply.ply", "notply.conf"}).empty());
+}
+
+// Issue 16.5: the merged cloud never replaces one of the scans (nor the .conf).
+TEST_F(MergeScans, OutputEqualToAScanIsRefused)
+{
+  if (!fs::exists(bunnyConf()))
+    GTEST_SKIP() << "shared data not found: " << bunnyConf();
+  fs::copy_file(std::string(PCL_SIMPLEX_SHARED_DATA_DIR) + "/stanford_bunny/data/bun000.ply", path("scan.ply"));
+  pcl_simplex::test::writeFile(path("one.conf"), "bmesh scan.ply 0 0 0 0 0 0 1\n");
+  const std::string before = readText(path("scan.ply"));
+  EXPECT_EQ(run(MERGE_SCANS, quote(path("one.conf")) + " " + quote((dir_ / "." / "scan.ply").string())), 1);
+  EXPECT_NE(log_.find("refusing to replace an input"), std::string::npos) << log_;
+  EXPECT_EQ(readText(path("scan.ply")), before);
+  EXPECT_TRUE(leftovers({"good.echo", "scan.ply", "one.conf"}).empty());
 }
 
 TEST_F(MergeScans, EveryTenthBunnyPoint)
