@@ -235,8 +235,18 @@ parseEchoHeader(const std::uint8_t* data, std::size_t size)
     }
     if (size == 0)
       fail(std::string("empty input (expected a first line '") + ECHO_MAGIC + "')");
-    fail("not a Cyberware echo file: first line is '" +
-         excerpt(bytes, first_line_length) + "' (expected '" + ECHO_MAGIC + "')");
+    const bool starts_with_magic =
+        magic_line_length >= magic_length && std::memcmp(bytes, ECHO_MAGIC, magic_length) == 0;
+    // The right first line, but the input ends there: quoting it as the wrong line would read
+    // "first line is 'X' (expected 'X')".
+    if (starts_with_magic && magic_line_length == magic_length && !first_nl)
+      fail(std::string("the first line '") + ECHO_MAGIC + "' is not followed by a newline: the input ends after " +
+           std::to_string(size) + " bytes (expected the KEY=value header lines and 'DATA=')");
+    bool trailing_space = starts_with_magic && magic_line_length > magic_length;
+    for (std::size_t i = magic_length; trailing_space && i < magic_line_length; ++i)
+      trailing_space = bytes[i] == ' ' || bytes[i] == '\t';
+    fail("not a Cyberware echo file: first line is '" + excerpt(bytes, first_line_length) + "'" +
+         (trailing_space ? " (trailing white space)" : "") + " (expected '" + ECHO_MAGIC + "')");
   }
 
   // --- KEY=value lines up to DATA= --------------------------------------------------------

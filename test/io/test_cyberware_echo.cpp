@@ -328,7 +328,21 @@ TEST(CyberwareEchoBadInput, WrongMagic)
   b.magic = "Cyberware Digitizer Data extra";
   EXPECT_ERROR_CONTAINS(b.bytes(), "not a Cyberware echo file");
   EXPECT_ERROR_CONTAINS(std::string("\x01\x02\x03", 3), "first line is '\\x01\\x02\\x03'");
-  EXPECT_ERROR_CONTAINS(std::string("Cyberware Digitizer Data"), "not a Cyberware echo file");
+}
+
+// Issue 16.9: the right first line at the end of the input was quoted as the wrong one
+// ("first line is 'Cyberware Digitizer Data' (expected 'Cyberware Digitizer Data')").
+TEST(CyberwareEchoBadInput, MagicLineWithoutNewline)
+{
+  EXPECT_ERROR_CONTAINS(std::string("Cyberware Digitizer Data"),
+                        "the first line 'Cyberware Digitizer Data' is not followed by a newline: the input ends "
+                        "after 24 bytes");
+  EXPECT_ERROR_CONTAINS(std::string("Cyberware Digitizer Data\r"), "is not followed by a newline");
+  EXPECT_ERROR_CONTAINS(std::string("Cyberware Digitizer Data \nNAME=x\n"),
+                        "first line is 'Cyberware Digitizer Data ' (trailing white space) (expected");
+  for (const char* bytes : {"Cyberware Digitizer Data", "Cyberware Digitizer Data \n"})
+    EXPECT_EQ(formatErrorOf(bytes).find("is 'Cyberware Digitizer Data' (expected"), std::string::npos)
+        << formatErrorOf(bytes);
 }
 
 TEST(CyberwareEchoBadInput, OldBinaryHeader)
