@@ -879,8 +879,8 @@ main(int argc, char** argv)
   std::error_code ec;
   for (const std::string& o : outputs)
     fs::remove(o, ec);
-  // Interrupted (SIGINT, SIGTERM, SIGHUP), the tool stops its children and removes the temporary files.
-  pcl_simplex::tools::interrupt::install();
+  // From here, interrupted (SIGINT, SIGTERM, SIGHUP: parseArguments installed the handler), the
+  // tool stops its children (registered in forkAndRun, startPictures) and removes the temporary files.
 
   double baseline_mb = 0.0; // largest resident set of the parent at a fork
 

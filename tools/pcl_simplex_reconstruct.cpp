@@ -1,7 +1,6 @@
 /** \file pcl_simplex_reconstruct.cpp
  *  \brief Reconstruct a closed surface from a point cloud (no normals needed) with a deformable
  *         simplex mesh; pcl_tools style. */
-#include "interrupt.h"
 #include "tool_io.h"
 #include "tool_paths.h"
 
@@ -243,7 +242,6 @@ main(int argc, char** argv)
     }
   }
 #endif
-  pcl_simplex::tools::interrupt::install(); // an interrupted write leaves no temporary file
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   bool drew = false;

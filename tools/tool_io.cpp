@@ -34,6 +34,7 @@ parseArguments(OptionTable& table, int argc, char** argv, std::vector<std::strin
   case OptionTable::Status::Ok:
     break;
   }
+  interrupt::install(); // interrupted, the tool removes the temporary file it is writing
   return -1;
 }
 

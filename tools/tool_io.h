@@ -18,7 +18,8 @@
 namespace pcl_simplex {
 namespace tools {
 
-/** \brief Parse argv with table, printing the help (-h) or the error with pcl::console.
+/** \brief Parse argv with table, printing the help (-h) or the error with pcl::console; when the
+ *  tool goes on, install the interruption handler (interrupt::install).
  * \return -1 when the tool goes on, else the exit code: 0 after -h, 1 on bad arguments */
 int parseArguments(OptionTable& table, int argc, char** argv, std::vector<std::string>& positional);
 
