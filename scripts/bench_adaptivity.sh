@@ -15,7 +15,7 @@ ref="$DATA/reconstruction/bun_zipper.ply"
 run() { # name file options...
   local name=$1 file=$2; shift 2
   local vertices
-  vertices=$("$bin/pcl_simplex_reconstruct" "$OUT/bunny_36k.pcd" "$OUT/$file.ply" -quiet "$@" |
+  vertices=$("$bin/pcl_simplex_reconstruct" "$OUT/bunny_36k.pcd" "$OUT/$file.ply" -quiet -allow_intersections "$@" |
     sed -n 's/.*: \([0-9]*\) simplex vertices.*/\1/p')
   "$bin/pcl_simplex_evaluate" "$OUT/$file.ply" "$ref" -json -no_selfint > "$OUT/$file.json" 2> /dev/null
   echo "$name|$*|$OUT/$file.json|$vertices"
