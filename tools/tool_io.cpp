@@ -242,9 +242,6 @@ loadMesh(const std::string& path, pcl::PolygonMesh& mesh)
 bool
 loadEvalMesh(const std::string& path, TriangleMesh& mesh, bool weld, eval::MeshLoadInfo* info)
 {
-  pcl::PolygonMesh checked;
-  if (extension(path) == ".obj" && !loadMesh(path, checked))
-    return false;
   std::string error;
   if (!eval::loadMesh(path, mesh, &error, weld, info)) {
     pcl::console::print_error("Cannot load the mesh %s: %s\n", path.c_str(), error.c_str());

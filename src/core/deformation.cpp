@@ -29,7 +29,7 @@ constexpr double kRequeryFraction = 0.05;
 void
 DeformationParams::validate() const
 {
-  requireInRange(alpha, 0.0, 1.0, false, "alpha");
+  requireInRange(alpha, 0.0, 1.0, true, "alpha");
   requireInRange(beta, 0.0, 1.0, false, "beta");
   // Below 0.1 the scheme keeps over 90 % of the velocity: oscillations no longer decay within
   // practical iteration counts and the mesh drifts (measured in the stability test).

@@ -3,6 +3,7 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
 #include <pcl/PolygonMesh.h>
+#include <pcl/io/obj_io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/io/vtk_lib_io.h>
@@ -188,6 +189,56 @@ fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh, MeshLo
   return true;
 }
 
+namespace {
+
+/** Object File Format (ASCII "OFF", the format of the shared topology references; neither PCL nor
+  * VTK reads it): header, counts, vertices, then faces as "n i0 .. i(n-1)", fanned into triangles. */
+bool
+readOff(const std::string& path, TriangleMesh& mesh, std::string& error)
+{
+  std::ifstream in(path);
+  std::string magic;
+  in >> magic;
+  if (magic != "OFF") {
+    error = "not an OFF file (first word '" + magic + "', expected OFF)";
+    return false;
+  }
+  long nv = -1, nf = -1, ne = -1;
+  in >> nv >> nf >> ne;
+  if (!in || nv < 0 || nf < 0) {
+    error = "unreadable vertex and face counts";
+    return false;
+  }
+  mesh = TriangleMesh();
+  mesh.points.resize(static_cast<std::size_t>(nv));
+  for (auto& p : mesh.points)
+    if (!(in >> p.x >> p.y >> p.z)) {
+      error = "truncated: fewer than " + std::to_string(nv) + " vertices";
+      return false;
+    }
+  for (long f = 0; f < nf; ++f) {
+    long n = 0;
+    if (!(in >> n) || n < 3) {
+      error = "face " + std::to_string(f) + " is missing or has fewer than 3 vertices";
+      return false;
+    }
+    std::vector<long> idx(static_cast<std::size_t>(n));
+    for (long& i : idx)
+      if (!(in >> i) || i < 0 || i >= nv) {
+        error = "face " + std::to_string(f) + " has a missing or out-of-range vertex index";
+        return false;
+      }
+    for (long k = 1; k + 1 < n; ++k)
+      mesh.triangles.push_back({static_cast<std::uint32_t>(idx[0]), static_cast<std::uint32_t>(idx[static_cast<std::size_t>(k)]),
+                                static_cast<std::uint32_t>(idx[static_cast<std::size_t>(k) + 1])});
+    std::string rest;
+    std::getline(in, rest); // optional colour values
+  }
+  return true;
+}
+
+} // namespace
+
 bool
 loadMesh(const std::string& path, TriangleMesh& mesh, std::string* error, bool weld,
          MeshLoadInfo* info)
@@ -212,14 +263,35 @@ loadMesh(const std::string& path, TriangleMesh& mesh, std::string* error, bool w
     }
   }
   else if (ext == ".obj")
-    loaded = pcl::io::loadPolygonFileOBJ(path, polygon_mesh) > 0;
+    loaded = pcl::io::loadOBJFile(path, polygon_mesh) >= 0; // PCL's reader keeps "nan" (VTK's reads a number)
+  else if (ext == ".off") {
+    std::string off_error;
+    if (!readOff(path, mesh, off_error)) {
+      setError(error, "'" + path + "': " + off_error);
+      return false;
+    }
+    MeshLoadInfo local;
+    if (weld)
+      local.merged_vertices = weldDuplicateVertices(mesh);
+    if (info)
+      *info = local;
+    if (mesh.triangles.empty()) {
+      setError(error, "'" + path + "' holds no triangle");
+      return false;
+    }
+    if (!isValidMesh(mesh)) {
+      setError(error, "'" + path + "' has non-finite vertex coordinates or indices out of range");
+      return false;
+    }
+    return true;
+  }
   else if (ext == ".vtk")
     loaded = pcl::io::loadPolygonFileVTK(path, polygon_mesh) > 0;
   else if (ext == ".stl")
     loaded = pcl::io::loadPolygonFileSTL(path, polygon_mesh) > 0;
   else {
     setError(error, "unsupported mesh format '" + ext + "' of '" + path +
-                        "' (use .ply, .obj, .vtk or .stl)");
+                        "' (use .ply, .obj, .off, .vtk or .stl)");
     return false;
   }
   if (!loaded) {

@@ -283,6 +283,7 @@ TEST(Deformation, ParameterValidation)
     EXPECT_THROW(p.validate(), InvalidInputError);
   };
   bad([](DeformationParams& p) { p.alpha = -0.1; });
+  bad([](DeformationParams& p) { p.alpha = 0.0; }); // (0, 1]: no internal force is no model
   bad([](DeformationParams& p) { p.alpha = std::nan(""); });
   bad([](DeformationParams& p) { p.beta = 1.5; });
   bad([](DeformationParams& p) { p.damping = 0.0; });

@@ -38,6 +38,8 @@ const char* kPly = "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\np
 
 const char* kObj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 1.5 0\nf 1 2 3 4\nf 4 3 5\n";
 
+const char* kOff = "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 1.5 0\n4 0 1 2 3\n3 3 2 4\n";
+
 const char* kVtk = "# vtk DataFile Version 3.0\nsquare\nASCII\nDATASET POLYDATA\n"
                    "POINTS 5 float\n0 0 0 1 0 0 1 1 0 0 1 0 0.5 1.5 0\n"
                    "POLYGONS 2 9\n4 0 1 2 3\n3 3 2 4\n";
@@ -69,7 +71,7 @@ exists(const std::string& path)
 TEST(MeshLoading, PlyObjVtkWithFanTriangulation)
 {
   const std::pair<const char*, const char*> files[] = {
-      {"square.ply", kPly}, {"square.obj", kObj}, {"square.vtk", kVtk}};
+      {"square.ply", kPly}, {"square.obj", kObj}, {"square.off", kOff}, {"square.vtk", kVtk}};
   for (const auto& f : files) {
     const std::string path = tempPath(f.first);
     writeFile(path, f.second);
@@ -78,7 +80,13 @@ TEST(MeshLoading, PlyObjVtkWithFanTriangulation)
     MeshLoadInfo info;
     ASSERT_TRUE(loadMesh(path, m, &error, true, &info)) << f.first << ": " << error;
     SCOPED_TRACE(f.first);
-    expectSquareWithRoof(m, info);
+    if (std::string(f.first) == "square.off") { // the OFF reader fans the quad itself
+      EXPECT_EQ(m.points.size(), 5u);
+      ASSERT_EQ(m.triangles.size(), 3u);
+      EXPECT_NEAR(surfaceArea(m), 1.25, 1e-7);
+    }
+    else
+      expectSquareWithRoof(m, info);
     std::remove(path.c_str());
   }
 }
@@ -105,6 +113,23 @@ TEST(MeshLoading, ErrorsAreReported)
   EXPECT_FALSE(loadMesh(wrong_ext, m, &error));
   EXPECT_NE(error.find("unsupported"), std::string::npos);
 
+  // A "nan" coordinate in an OBJ is refused (VTK's reader would read it as a number).
+  const std::string nan_obj = tempPath("nan.obj");
+  writeFile(nan_obj, "v 0 0 0\nv 1 0 0\nv nan nan nan\nf 1 2 3\n");
+  EXPECT_FALSE(loadMesh(nan_obj, m, &error));
+  EXPECT_NE(error.find("non-finite"), std::string::npos) << error;
+  // Broken OFF files name what is wrong.
+  const std::string short_off = tempPath("short.off");
+  writeFile(short_off, "OFF\n4 1 0\n0 0 0\n1 0 0\n");
+  EXPECT_FALSE(loadMesh(short_off, m, &error));
+  EXPECT_NE(error.find("truncated"), std::string::npos) << error;
+  const std::string bad_index = tempPath("index.off");
+  writeFile(bad_index, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  EXPECT_FALSE(loadMesh(bad_index, m, &error));
+  EXPECT_NE(error.find("out-of-range"), std::string::npos) << error;
+  for (const auto& p : {nan_obj, short_off, bad_index})
+    std::remove(p.c_str());
+
   // The PLY without faces is still a valid point cloud.
   std::vector<Vec3> points;
   EXPECT_TRUE(loadPoints(no_faces, points, &error)) << error;
@@ -126,6 +151,22 @@ TEST(MeshLoading, PcdPoints)
   EXPECT_EQ(points[0], (Vec3{1, 2, 3.25}));
   EXPECT_EQ(points[1], (Vec3{-1, 0.5, 0.125}));
   std::remove(path.c_str());
+}
+
+TEST(SharedData, TopologyReferencesLoadFromOff)
+{
+  // The genus-3 and genus-4 references are OFF files: counts as in their headers, closed manifolds.
+  const std::string holes = sharedData("topology/3holes.off"), fertility = sharedData("topology/fertility.off");
+  if (!exists(holes) || !exists(fertility))
+    GTEST_SKIP() << "shared data not found under " << PCL_SIMPLEX_SHARED_DATA_DIR;
+  for (const auto& [path, genus] : {std::make_pair(holes, 3L), std::make_pair(fertility, 4L)}) {
+    TriangleMesh m;
+    std::string error;
+    ASSERT_TRUE(loadMesh(path, m, &error)) << error;
+    const auto topo = pcl_simplex::checkTriangleMesh(m);
+    EXPECT_EQ(topo.boundary_edges, 0u) << path;
+    EXPECT_EQ(topo.genus, genus) << path;
+  }
 }
 
 TEST(SharedData, BunnyDecimationIsCloseToTheFullBunny)

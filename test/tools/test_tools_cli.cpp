@@ -172,9 +172,9 @@ TEST_F(ToolsCli, EvaluateRefusesNonFiniteAndEmptyInputs)
 {
   pcl_simplex::test::writeIcosphere(path("a.obj"), 2);
   std::ofstream(path("nan.obj")) << "v nan nan nan\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
-  // eval::loadMesh (VTK's OBJ reader) reads "v nan nan nan" as a finite vertex: the tool checks OBJ first.
+  // A "v nan nan nan" vertex is refused, as reconstruction or as reference.
   expectRun(runTool(kEvaluate, quote(path("nan.obj")) + " " + quote(path("a.obj"))), 1,
-            {"nan.obj: a vertex has a non-finite coordinate"}, "nan");
+            {"nan.obj' has non-finite vertex coordinates"}, "nan");
   expectRun(runTool(kEvaluate, quote(path("a.obj")) + " " + quote(path("nan.obj"))), 1, {"non-finite"}, "nan ref");
   std::ofstream(path("e.pcd")).close();
   expectRun(runTool(kEvaluate, quote(path("a.obj")) + " -cloud " + quote(path("e.pcd"))), 1, {"is empty"}, "empty");

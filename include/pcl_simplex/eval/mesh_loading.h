@@ -39,8 +39,9 @@ bool
 fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh,
                 MeshLoadInfo* info = nullptr, std::string* error = nullptr);
 
-/** \brief Load a .ply (PCL's PLY reader, VTK as fallback), .obj, .vtk or .stl (VTK readers)
- * mesh.
+/** \brief Load a .ply (PCL's PLY reader, VTK as fallback), .obj (PCL's reader, which keeps a
+ * "nan" coordinate so that it is refused), .off (ASCII Object File Format, read here: neither PCL
+ * nor VTK reads it), .vtk or .stl (VTK readers) mesh; non-finite vertices are refused.
  * \param[in] weld merge vertices with identical coordinates (needed for unwelded formats such as
  * STL; changes nothing on a clean indexed mesh)
  * \return false (with error) when the file cannot be read or holds no triangle */
