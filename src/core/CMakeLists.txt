@@ -26,6 +26,8 @@ add_library(pcl_simplex_core
   self_intersection.cpp
   bvh_intersection_finder.cpp
   topology_operators.cpp
+  topology_cut.cpp
+  contour.cpp
   adaptation.cpp
 )
 add_library(pcl_simplex::core ALIAS pcl_simplex_core)

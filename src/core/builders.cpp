@@ -359,4 +359,24 @@ planePatch(double width, double height, int nx, int ny)
   return dualOfTriangles(m, opt);
 }
 
+std::vector<std::uint32_t>
+appendMesh(SimplexMesh& target, const SimplexMesh& other)
+{
+  std::vector<std::uint32_t> map(other.vertexCapacity(), kInvalidIndex);
+  for (VertexId v : other.vertices())
+    map[v.idx()] = target.addVertex(other.position(v)).idx();
+  auto mapped = [&](DartId d) {
+    return SimplexMesh::dart(VertexId(map[SimplexMesh::vertexOf(d).idx()]), SimplexMesh::slotOf(d));
+  };
+  for (VertexId v : other.vertices())
+    for (int i = 0; i < 3; ++i) {
+      const DartId d = SimplexMesh::dart(v, i), e = other.twin(d);
+      if (d.idx() < e.idx())
+        target.setTwin(mapped(d), mapped(e));
+    }
+  for (FaceId f : other.faces())
+    target.addFace(mapped(other.faceDart(f)), other.isBoundary(f));
+  return map;
+}
+
 } // namespace pcl_simplex

@@ -59,4 +59,9 @@ SimplexMesh torus(double R, double a, int nu, int nv);
   * boundary face; all vertices coplanar. nx, ny >= 1. */
 SimplexMesh planePatch(double width, double height, int nx, int ny);
 
+/** \brief Add the components of other to target (models from parts keep their meshes in one).
+  * Other's vertices and faces get new ids in target and take target's property defaults.
+  * \return the new id of each vertex slot of other (kInvalidIndex for dead slots). */
+std::vector<std::uint32_t> appendMesh(SimplexMesh& target, const SimplexMesh& other);
+
 } // namespace pcl_simplex
