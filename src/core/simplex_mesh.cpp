@@ -131,7 +131,7 @@ SimplexMesh::isBoundaryVertex(VertexId v) const
 }
 
 int
-SimplexMesh::faceDegree(FaceId f) const
+SimplexMesh::walkedFaceDegree(FaceId f) const
 {
   const DartId start = faceDart(f);
   int degree = 0;
@@ -235,6 +235,7 @@ SimplexMesh::addFace(DartId d, bool boundary)
   else {
     f = static_cast<std::uint32_t>(face_dart_.size());
     face_dart_.push_back(kInvalidIndex);
+    face_degree_.push_back(0);
     face_alive_.push_back(1);
     face_boundary_.push_back(boundary ? 1 : 0);
     face_props_.resize(face_dart_.size());
@@ -255,6 +256,7 @@ SimplexMesh::removeFace(FaceId f)
   face_alive_[f.idx()] = 0;
   face_boundary_[f.idx()] = 0;
   face_dart_[f.idx()] = kInvalidIndex;
+  face_degree_[f.idx()] = 0;
   free_faces_.push_back(f.idx());
   --num_faces_;
   touch();
@@ -272,6 +274,7 @@ SimplexMesh::assignFace(FaceId f, DartId start)
     d = faceNext(d);
     PCL_SIMPLEX_CHECK(++steps <= twin_.size(), "assignFace: orbit does not close");
   } while (d != start);
+  face_degree_[f.idx()] = static_cast<std::uint32_t>(steps);
   touch();
 }
 
@@ -319,18 +322,20 @@ SimplexMesh::compact()
       dart_face[3 * nvid + i] = f == kInvalidIndex ? kInvalidIndex : maps.face[f];
     }
   }
-  std::vector<std::uint32_t> face_dart(nf);
+  std::vector<std::uint32_t> face_dart(nf), face_degree(nf);
   std::vector<std::uint8_t> face_boundary(nf);
   for (std::size_t f = 0; f < face_dart_.size(); ++f) {
     if (!face_alive_[f])
       continue;
     face_dart[maps.face[f]] = remapDart(face_dart_[f]);
+    face_degree[maps.face[f]] = face_degree_[f];
     face_boundary[maps.face[f]] = face_boundary_[f];
   }
   position_ = std::move(position);
   twin_ = std::move(twin);
   dart_face_ = std::move(dart_face);
   face_dart_ = std::move(face_dart);
+  face_degree_ = std::move(face_degree);
   face_boundary_ = std::move(face_boundary);
   vertex_alive_.assign(nv, 1);
   face_alive_.assign(nf, 1);

@@ -147,6 +147,9 @@ validate(const SimplexMesh& mesh, std::size_t max_problems)
     }
     if (degree < 3)
       problem(name + ": degree " + std::to_string(degree) + " < 3");
+    if (static_cast<std::size_t>(mesh.faceDegree(f)) != degree)
+      problem(name + ": stored degree " + std::to_string(mesh.faceDegree(f)) + ", its cycle has " +
+              std::to_string(degree) + " darts");
   }
   for (VertexId v : mesh.vertices())
     for (int i = 0; i < 3; ++i) {

@@ -170,8 +170,11 @@ public:
   bool isBoundary(FaceId f) const { return face_boundary_[f.idx()] != 0; }
   /** \brief Some dart of f (f on its left). */
   DartId faceDart(FaceId f) const { return DartId(face_dart_[f.idx()]); }
-  /** \brief Number of darts (= vertices) of f. */
-  int faceDegree(FaceId f) const;
+  /** \brief Number of darts (= vertices) of f, O(1): counted when the face's cycle was last
+    *  assigned (assignFace(), which every operator calls on the faces it changes). */
+  int faceDegree(FaceId f) const { return static_cast<int>(face_degree_[f.idx()]); }
+  /** \brief faceDegree() counted by walking the cycle (for the validator). */
+  int walkedFaceDegree(FaceId f) const;
   /** \brief The darts of f in CCW order starting at faceDart(f). */
   std::vector<DartId> faceDarts(FaceId f) const;
   /** \brief The vertices of f in CCW order (seen from outside). */
@@ -324,6 +327,7 @@ private:
   std::vector<std::uint32_t> dart_face_; ///< 3 per vertex slot: face on the left of the dart
   std::vector<std::uint8_t> vertex_alive_;
   std::vector<std::uint32_t> face_dart_; ///< per face slot
+  std::vector<std::uint32_t> face_degree_; ///< per face slot, set by assignFace()
   std::vector<std::uint8_t> face_alive_;
   std::vector<std::uint8_t> face_boundary_;
   std::vector<std::uint32_t> free_vertices_;
