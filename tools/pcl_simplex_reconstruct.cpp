@@ -306,9 +306,12 @@ main(int argc, char** argv)
                simplex.getUsedNeighbors(), simplex.getNoiseRatio());
   if (simplex.getRemovedOutliers() > 0)
     print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), p.data.outlier_factor);
-  if (r.num_omitted_faces > 0)
-    print_info("  %zu faces left out: no data within %g x the point spacing %g (-open_missing 0 keeps it closed)\n",
-               r.num_omitted_faces, p.cleanup.open_missing, r.point_spacing);
+  if (r.end_contours > 0)
+    print_info("  %zu holes opened where no data lies within %g x the point spacing %g, their contours fitted to "
+               "the border of the data (%zu faces removed; -open_missing 0 keeps it closed)\n",
+               r.end_contours, p.cleanup.open_missing, r.point_spacing, r.opened_faces);
+  if (r.zones_kept_closed > 0)
+    print_info("  %zu zones without data kept closed (they touch a hole or cannot be cut)\n", r.zones_kept_closed);
   print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
   if (crossing > 0) {
     if (s.allow_intersections) {

@@ -115,8 +115,9 @@ public:
   /** \brief Refinement threshold as a fraction of the initial mean face area (paper §4.2), 0 = off (default 0.01). */
   inline void setRefine(double t) { params_.refinement.threshold = t; }
   inline double getRefine() const { return params_.refinement.threshold; }
-  /** \brief Leave out the faces with no data point within k x the median point spacing, opening the
-    *  surface where the data is missing; 0 = closed surface (default 3). */
+  /** \brief Open the surface where the data is missing: zones of faces with no data point within
+    *  k x the median point spacing become holes whose contours fit the border of the data (end
+    *  contours); 0 = closed surface (default 3). */
   inline void setOpenMissing(double k) { params_.cleanup.open_missing = k; }
   inline double getOpenMissing() const { return params_.cleanup.open_missing; }
   /** \brief Passes of self-intersection removal after the fit (pcl_simplex/core/untangle.h), 0 = off (default 24). */
@@ -149,9 +150,6 @@ public:
   inline const pcl_simplex::SimplexMesh& getSimplexMesh() const { return result_.mesh; }
   /** \brief Iterations, levels and final distances of the last reconstruction. */
   inline const pcl_simplex::ReconstructionResult& getResult() const { return result_; }
-  /** \brief Faces left out of the output (no data near them): a face property of getSimplexMesh(),
-    *  invalid when the surface is closed. */
-  inline pcl_simplex::FaceProperty<std::uint8_t> getOmittedFaces() const { return result_.omittedFaces(); }
 
 protected:
   using SurfaceReconstruction<PointInT>::input_;

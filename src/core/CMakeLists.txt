@@ -14,6 +14,8 @@ add_library(pcl_simplex_core
   reconstruction.cpp
   fit_stages.cpp
   envelope.cpp
+  border_points.cpp
+  end_contours.cpp
   voxel_grid.cpp
   rtree_closest_point.cpp
   missing_data.cpp

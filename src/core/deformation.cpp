@@ -83,10 +83,13 @@ Deformer::refreshTopologyCaches()
     return;
   topology_revision_ = mesh_.revision();
   contour_slot_.assign(mesh_.vertexCapacity(), kNoContour);
+  has_contour_ = false;
   for (VertexId v : mesh_.vertices())
     for (int i = 0; i < 3; ++i)
-      if (mesh_.isBoundary(mesh_.vertexFace(v, i)))
+      if (mesh_.isBoundary(mesh_.vertexFace(v, i))) {
         contour_slot_[v.idx()] = static_cast<std::uint8_t>(i);
+        has_contour_ = true;
+      }
   reference_edge_ = meanEdgeLength(mesh_);
   // State from the old connectivity: targets and data-point assignment are recomputed.
   targets_revision_ = 0;
@@ -251,6 +254,34 @@ Deformer::updateTargets(double radius)
   }
 }
 
+void
+Deformer::updateBorderTargets(double radius)
+{
+  const auto& pos = mesh_.positions();
+  const std::size_t n = mesh_.vertexCapacity();
+  border_target_.resize(n);
+  border_found_.assign(n, 0);
+  requery_.clear();
+  for (VertexId v : mesh_.vertices())
+    if (contour_slot_[v.idx()] != kNoContour)
+      requery_.push_back(v.idx());
+  const std::size_t m = requery_.size();
+  if (requery_pos_.size() < m) {
+    requery_pos_.resize(m);
+    requery_target_.resize(m);
+    requery_found_.resize(m);
+  }
+  for (std::size_t j = 0; j < m; ++j)
+    requery_pos_[j] = pos[requery_[j]];
+  nearestMeanBatch(*border_, requery_pos_.data(), m, 1, radius, requery_target_.data(), requery_found_.data(), threads_,
+                   &scratch_);
+  for (std::size_t j = 0; j < m; ++j) {
+    border_found_[requery_[j]] = requery_found_[j];
+    if (requery_found_[j])
+      border_target_[requery_[j]] = requery_target_[j];
+  }
+}
+
 StepReport
 Deformer::step()
 {
@@ -270,6 +301,9 @@ Deformer::step()
   const bool use_reverse = use_data && data_points_ != nullptr && !data_points_->empty() && params_.data_attraction > 0.0;
   if (use_reverse)
     computeReverseAttraction();
+  const bool use_border = border_ != nullptr && params_.beta > 0.0 && params_.distance > 0.0 && has_contour_;
+  if (use_border)
+    updateBorderTargets(search_radius);
   ++steps_;
   internal_.resize(un);
   external_.resize(un);
@@ -308,12 +342,23 @@ Deformer::step()
       const auto& eps = geometry_.eps[v];
       std::array<double, 3> ref = reference_eps[v];
       if (contour != kNoContour && !memory) {
-        // Along the contour only: its two contour neighbours are slots `contour` and `contour + 1`.
-        ref = {{0.0, 0.0, 0.0}};
-        ref[contour] = 0.5;
-        ref[(contour + 1) % 3] = 0.5;
+        // A contour vertex is a vertex of a 1-simplex mesh (the contour): centred between its two
+        // contour neighbours (slots `contour` and `contour + 1`) with the mean curvature of theirs,
+        // i.e. its offset from the chord's midpoint (the sagitta) tends to the mean of their
+        // offsets (curvature continuity along the curve, rigidity 1).
+        const VertexId a = mesh_.neighbor(vid, contour), b = mesh_.neighbor(vid, (contour + 1) % 3);
+        auto sagitta = [&](VertexId w) {
+          const std::uint8_t cw = contour_slot_[w.idx()];
+          if (cw == kNoContour)
+            return Vec3{0, 0, 0};
+          return pos[w.idx()] - 0.5 * (pos[mesh_.neighbor(w, cw).idx()] + pos[mesh_.neighbor(w, (cw + 1) % 3).idx()]);
+        };
+        const Vec3 chord_mid = 0.5 * (pos[a.idx()] + pos[b.idx()]);
+        f_int = chord_mid + 0.5 * (sagitta(a) + sagitta(b)) - p;
+        ref = eps; // no second tangential term
       }
-      f_int = (ref[0] - eps[0]) * p1 + (ref[1] - eps[1]) * p2 + (ref[2] - eps[2]) * p3;
+      else
+        f_int = (ref[0] - eps[0]) * p1 + (ref[1] - eps[1]) * p2 + (ref[2] - eps[2]) * p3;
       const double r = geometry_.circle_radius[v];
       const double d = geometry_.foot_distance[v];
       const double phi = geometry_.phi[v];
@@ -355,10 +400,21 @@ Deformer::step()
       }
     }
 
-    // External force: toward the target, projected on the normal (eq. 7).
+    // External force: toward the target, projected on the normal (eq. 7); a contour vertex goes
+    // to the nearest point of the data's border, across the contour (not along it).
     Vec3 f_ext{0, 0, 0};
     double dist = -1.0;
-    if (use_data && !degenerate && found_[v]) {
+    if (use_border && contour != kNoContour && border_found_[v]) {
+      const Vec3 a = pos[mesh_.neighbor(vid, contour).idx()], b = pos[mesh_.neighbor(vid, (contour + 1) % 3).idx()];
+      const Vec3 t = normalized(b - a);
+      const Vec3 pm = border_target_[v] - p;
+      dist = norm(pm);
+      f_ext = stiffness(dist / D) * (pm - dot(pm, t) * t);
+      ++found;
+      sum_dist += dist;
+      max_dist = std::max(max_dist, dist);
+    }
+    else if (use_data && !degenerate && found_[v]) {
       const Vec3 pm = target_[v] - p;
       dist = norm(pm);
       f_ext = (stiffness(dist / D) * dot(pm, nrm)) * nrm;

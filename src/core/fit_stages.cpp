@@ -1,5 +1,7 @@
 #include <pcl_simplex/core/adaptation.h>
+#include <pcl_simplex/core/border_points.h>
 #include <pcl_simplex/core/bvh_intersection_finder.h>
+#include <pcl_simplex/core/end_contours.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/missing_data.h>
@@ -290,10 +292,62 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
     const double max_distance = c.open_missing * fit.data.spacing;
     const std::vector<std::uint8_t> away = facesAwayFromData(
         fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), c.void_ratio * max_distance);
-    FaceProperty<std::uint8_t> omitted = fit.mesh.faceProperty<std::uint8_t>("f:omitted", 0);
-    for (FaceId f : fit.mesh.faces())
-      omitted[f] = away[f.idx()];
-    result.num_omitted_faces = static_cast<std::size_t>(std::count(away.begin(), away.end(), 1));
+    if (std::find(away.begin(), away.end(), std::uint8_t(1)) != away.end()) {
+      const ZoneOpening z = openZones(fit.mesh, away);
+      result.end_contours = z.holes;
+      result.opened_faces = z.faces_removed;
+      result.zones_kept_closed = z.kept_closed;
+      if (z.holes > 0 && c.contour_iterations > 0)
+        fitContours(fit, intersections, result);
+    }
+  }
+}
+
+void
+fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result)
+{
+  // The border of the data, indexed: the contours' targets.
+  const std::vector<std::uint8_t> flags = findBorderPoints(fit.data.points, 32, 0.5, fit.params.threads);
+  std::vector<Vec3> border;
+  for (std::size_t i = 0; i < flags.size(); ++i)
+    if (flags[i])
+      border.push_back(fit.data.points[i]);
+  if (border.empty())
+    return;
+  const std::unique_ptr<ClosestPointQuery> border_query = makeRTreeClosestPoint(border);
+  Run run = fit.last_run;
+  run.stage = 5;
+  SolverState::of(fit.mesh).stop();
+  Deformer deformer(fit.mesh);
+  deformer.setParams(deformationParams(fit, run));
+  deformer.setData(fit.data.query);
+  deformer.setNormalLineData(fit.normal_line);
+  deformer.setDataPoints(&fit.data.points);
+  deformer.setBorderData(border_query.get());
+  for (int it = 0; it < fit.params.cleanup.contour_iterations && !fit.cancelled; ++it) {
+    const StepReport r = deformer.step();
+    ++fit.iterations;
+    if (fit.progress) {
+      ProgressInfo info;
+      info.iteration = fit.iterations;
+      info.level = run.level;
+      info.levels = fit.levels;
+      info.stage = run.stage;
+      info.vertices = fit.mesh.numVertices();
+      info.residual = r.mean_data_distance;
+      if (!fit.progress(info))
+        fit.cancelled = true;
+    }
+  }
+  // The contours moved: smooth away any crossing they made.
+  if (fit.params.cleanup.untangle_passes > 0) {
+    const BvhIntersectionFinder bvh(fit.params.threads);
+    UntangleParams up;
+    up.passes = fit.params.cleanup.untangle_passes;
+    const UntangleReport again = untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
+    result.untangled.final_triangles = again.final_triangles;
+    result.untangled.passes += again.passes;
+    result.untangled.initial_triangles = std::max(result.untangled.initial_triangles, again.initial_triangles);
   }
 }
 

@@ -59,8 +59,11 @@ void approach(FitContext& fit);
 void uniformLevels(FitContext& fit);
 /** Stages 3 and 4: adaptive refinement, then coarsening cycles at the budget. */
 void adaptAndRefine(FitContext& fit, ReconstructionResult& result);
-/** Stage 5: untangle (with the given finder, else the core's BVH one), then open the faces far from the data. */
+/** Stage 5: untangle (with the given finder, else the core's BVH one), then open the zones far
+  * from the data (end contours) and fit their contours. */
 void cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
+/** The end contours' deformation: contour vertices attracted to the border of the data. */
+void fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
 
 /** The deformation parameters of a run. */
 DeformationParams deformationParams(const FitContext& fit, const Run& run);

@@ -62,6 +62,7 @@ ReconstructionParams::validate() const
     throw InvalidInputError("coarsen min gain = " + std::to_string(coarsening.min_gain) + ", expected [0, 1)");
   requireIntInRange(cleanup.untangle_passes, 0, 100, "untangle passes");
   requireInRange(cleanup.open_missing, 0.0, 1000.0, false, "open missing");
+  requireIntInRange(cleanup.contour_iterations, 0, 100000, "contour iterations");
   requireIntInRange(cleanup.min_region, 1, 1000000, "open min region");
   requireInRange(cleanup.void_ratio, 1.0, 1000.0, false, "open void ratio");
   requireIntInRange(threads, 0, 1024, "threads");

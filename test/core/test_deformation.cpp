@@ -480,9 +480,11 @@ TEST(Reconstruction, NeverMoreVerticesThanDataPoints)
   EXPECT_VALID(r.mesh);
   EXPECT_EQ(r.vertex_budget, 300u);
   EXPECT_LE(r.mesh.numVertices(), 300u);
-  // The initial mesh is never cut down: 80 vertices on 50 points stay 80.
+  // The initial mesh is never cut down by the budget: 80 vertices on 50 points stay 80 (with the
+  // surface kept closed: the sparse sample has gaps the opening rule would open).
   const std::vector<Vec3> few(pts.begin(), pts.begin() + 50);
   BruteForceClosestPoint few_data(few);
+  p.cleanup.open_missing = 0.0;
   const ReconstructionResult small = reconstructSurface(few, p, fixedQuery(few_data));
   EXPECT_EQ(small.vertex_budget, 80u);
   EXPECT_EQ(small.mesh.numVertices(), 80u);

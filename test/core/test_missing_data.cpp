@@ -1,9 +1,17 @@
+#include "support/fixtures.h"
+
+#include <pcl_simplex/core/border_points.h>
 #include <pcl_simplex/core/builders.h>
+#include <pcl_simplex/core/end_contours.h>
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/missing_data.h>
+#include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/triangulation.h>
 
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include <algorithm>
 #include <cmath>
@@ -157,4 +165,107 @@ TEST(MissingData, SmallHolesWiderThanTheVoidDistanceOpen)
   EXPECT_EQ(flagged(facesAwayFromData(m, big, 0.2, 3, 0.2)), 0);
   EXPECT_THROW(facesAwayFromData(m, big, 0.2, 3, -1.0), InvalidInputError);
   EXPECT_THROW(facesAwayFromData(m, big, 0.2, 3, std::nan("")), InvalidInputError);
+}
+
+TEST(EndContours, AZoneBecomesAHoleAndTheRestKeepsItsIds)
+{
+  SimplexMesh m = geodesicSphere(6, 1.0);
+  VertexProperty<VertexId> self = m.addVertexProperty<VertexId>("v:self");
+  for (VertexId v : m.vertices())
+    self[v] = v;
+  // A polar cap of faces as the zone.
+  std::vector<std::uint8_t> zone(m.faceCapacity(), 0);
+  std::size_t zone_faces = 0;
+  for (FaceId f : m.faces())
+    if (faceCentroid(m, f).z > 0.8) {
+      zone[f.idx()] = 1;
+      ++zone_faces;
+    }
+  ASSERT_GT(zone_faces, 5u);
+  const ZoneOpening z = openZones(m, zone);
+  EXPECT_VALID(m);
+  EXPECT_EQ(z.zones, 1u);
+  EXPECT_EQ(z.holes, 1u);
+  EXPECT_EQ(z.kept_closed, 0u);
+  EXPECT_EQ(m.numBoundaryFaces(), 1u);
+  const auto t = validate(m).topology;
+  EXPECT_EQ(t.components, 1u);
+  EXPECT_EQ(t.genus, 0);
+  // Every surviving vertex lies off the zone's interior, keeps its id and properties, and every
+  // remaining surface face lies outside the zone.
+  for (VertexId v : m.vertices()) {
+    EXPECT_EQ(self[v], v);
+    EXPECT_LT(m.position(v).z, 0.95);
+  }
+  for (FaceId f : m.faces())
+    if (!m.isBoundary(f))
+      EXPECT_LT(faceCentroid(m, f).z, 0.85);
+  // Zones touching that hole stay closed.
+  std::vector<std::uint8_t> next(m.faceCapacity(), 0);
+  for (FaceId f : m.faces())
+    if (!m.isBoundary(f) && faceCentroid(m, f).z > 0.6)
+      next[f.idx()] = 1;
+  const ZoneOpening again = openZones(m, next);
+  EXPECT_EQ(again.kept_closed, again.zones);
+  EXPECT_VALID(m);
+}
+
+TEST(EndContours, BorderPointsAreWhereTheScanEnds)
+{
+  // A unit sphere sampled below z = 0.5: the points with z close to 0.5 are the border.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> pts;
+  while (pts.size() < 20000) {
+    const Vec3 p = normalized(Vec3{g(rng), g(rng), g(rng)});
+    if (p.z < 0.5)
+      pts.push_back(p);
+  }
+  const std::vector<std::uint8_t> border = findBorderPoints(pts);
+  std::size_t near_rim = 0, rim_flagged = 0, flagged_far = 0;
+  const double spacing = medianPointSpacing(pts);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const bool rim = pts[i].z > 0.5 - 1.0 * spacing;
+    near_rim += rim;
+    rim_flagged += rim && border[i];
+    flagged_far += border[i] && pts[i].z < 0.5 - 4.0 * spacing;
+  }
+  EXPECT_GT(rim_flagged, 9 * near_rim / 10) << "points within a spacing of the rim are border points";
+  EXPECT_LT(flagged_far, pts.size() / 200) << "points far from the rim are not (at most 0.5 %)";
+  EXPECT_THROW(findBorderPoints(pts, 2), InvalidInputError);
+}
+
+TEST(EndContours, TheHoleOfAFitFollowsTheBorderOfTheData)
+{
+  // The fit of a sphere sampled below z = 0.5 opens the cap and fits its contour to the rim:
+  // every contour vertex ends near the circle z = 0.5, radius sqrt(0.75).
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> pts;
+  while (pts.size() < 12000) {
+    const Vec3 p = normalized(Vec3{g(rng), g(rng), g(rng)});
+    if (p.z < 0.5)
+      pts.push_back(p);
+  }
+  ReconstructionParams params;
+  params.max_vertices = 3000;
+  params.dynamics.iterations = 120;
+  const ReconstructionResult r = reconstructSurface(pts, params);
+  EXPECT_VALID(r.mesh);
+  ASSERT_EQ(r.mesh.numBoundaryFaces(), 1u);
+  const double spacing = medianPointSpacing(pts);
+  double mean = 0.0, worst = 0.0;
+  std::size_t n = 0;
+  for (VertexId v : r.mesh.vertices())
+    if (r.mesh.isBoundaryVertex(v)) {
+      const Vec3 p = r.mesh.position(v);
+      const double d = std::hypot(std::hypot(p.x, p.y) - std::sqrt(0.75), p.z - 0.5);
+      mean += d;
+      worst = std::max(worst, d);
+      ++n;
+    }
+  ASSERT_GT(n, 10u);
+  mean /= static_cast<double>(n);
+  EXPECT_LT(mean, 2.0 * spacing) << "mean distance of the contour to the rim, spacing " << spacing;
+  EXPECT_LT(worst, 6.0 * spacing);
 }

@@ -94,7 +94,7 @@ TEST(SimplexMeshReconstruction, OpensTheSurfaceWhereDataIsMissing)
   pcl::PolygonMesh open_mesh;
   s.reconstruct(open_mesh);
   ASSERT_FALSE(open_mesh.polygons.empty());
-  EXPECT_GT(s.getResult().num_omitted_faces, 0u);
+  EXPECT_GT(s.getResult().end_contours, 0u);
   const pcl_simplex::TriangleMeshTopology open_check = pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(open_mesh));
   EXPECT_GT(open_check.boundary_edges, 0u);
   EXPECT_EQ(open_check.non_manifold_edges, 0u);
@@ -106,7 +106,7 @@ TEST(SimplexMeshReconstruction, OpensTheSurfaceWhereDataIsMissing)
   s.setOpenMissing(0.0);
   pcl::PolygonMesh closed_mesh;
   s.reconstruct(closed_mesh);
-  EXPECT_EQ(s.getResult().num_omitted_faces, 0u);
+  EXPECT_EQ(s.getResult().end_contours, 0u);
   EXPECT_TRUE(pcl_simplex::checkTriangleMesh(pcl_simplex::toTriangleMesh(closed_mesh)).isClosedManifold());
 }
 

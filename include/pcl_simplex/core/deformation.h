@@ -24,9 +24,12 @@
  *
  * ## State
  * The solver state lives in vertex properties of the mesh (solver_state.h), so it follows every
- * topology operator. Contour vertices (touching a boundary face) space along the contour only: their tangential
- * reference is (1/2, 1/2, 0) on the two contour neighbours whatever the property holds (except
- * under ShapeMemory, which uses the memorised metrics). The Deformer itself keeps derived caches
+ * topology operator. Contour vertices (touching a boundary face) are vertices of a 1-simplex mesh,
+ * the contour: their internal force centres them between their two contour neighbours and gives
+ * them the mean of the neighbours' offsets from their chords (curvature continuity along the curve),
+ * with no surface-normal constraint across the hole (except under ShapeMemory, which uses the
+ * memorised shape); with border data (setBorderData()) their external force pulls them, across
+ * the contour, to the border of the data (Delingette 1994, §4.3). The Deformer itself keeps derived caches
  * stamped with the mesh's revision (rigidity neighbourhoods, contour slots, the assignment of data
  * points to vertices) and per-step scratch arrays; it can live through topology changes.
  */
@@ -133,6 +136,10 @@ public:
     normal_line_ = data;
     targets_revision_ = 0;
   }
+  /** \brief The border points of the data (border_points.h): contour vertices (on a hole) are
+    *  attracted to the nearest of them, across the contour, instead of to the nearest data point.
+    *  nullptr: contour vertices follow the data like the others. Not owned. */
+  void setBorderData(const ClosestPointQuery* border) { border_ = border; }
   /** \brief Data points for the reverse attraction (DeformationParams::data_attraction). Not owned. */
   void setDataPoints(const std::vector<Vec3>* points)
   {
@@ -159,11 +166,16 @@ private:
   void computeTargetCurvature();
   void computeReverseAttraction();
   void updateTargets(double radius);
+  void updateBorderTargets(double radius);
   SimplexMesh& mesh_;
   SolverState state_;
   DeformationParams params_;
   const ClosestPointQuery* data_ = nullptr;
   const NormalLineQuery* normal_line_ = nullptr;
+  const ClosestPointQuery* border_ = nullptr;
+  bool has_contour_ = false;
+  std::vector<Vec3> border_target_;
+  std::vector<std::uint8_t> border_found_;
   const std::vector<Vec3>* data_points_ = nullptr;
   int threads_ = 1;
   // Caches of connectivity, valid while mesh_.revision() equals their stamp.

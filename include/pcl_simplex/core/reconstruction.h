@@ -15,8 +15,9 @@
  *     the mesh deforms again, until no face exceeds it or the budget is reached;
  *  4. **coarsening at the budget**: flat, well-fitted faces are merged to free vertices for the
  *     faces that still fit badly, in cycles that stop when they no longer pay;
- *  5. **clean-up**: self-intersections are smoothed away (untangle.h) and faces with no data near
- *     them are opened (missing_data.h).
+ *  5. **clean-up**: self-intersections are smoothed away (untangle.h), zones of faces with no data
+ *     near them are opened by topology operators and the contours of the holes deform to the border
+ *     of the data (end contours, §4.3: end_contours.h, border_points.h).
  * Each stage has its own parameter struct below. A deformation run ends when the mean displacement
  * stays below convergence x mean edge length, when the mean vertex-to-data distance has changed by
  * less than 0.2 % over 10 iterations (not before 8 adaptation cycles while metrics adapt), or at
@@ -151,10 +152,13 @@ struct CleanupParams
 {
   /** \brief Passes of untangle() after the fit, [0, 100]; 0 = off. */
   int untangle_passes = 24;
-  /** \brief Open the mesh where the data is missing: faces with no data point within
-    *  open_missing x the median point spacing of their face point are left out (missing_data.h),
-    *  [0, 1000]; 0 keeps the surface closed. */
+  /** \brief Open the mesh where the data is missing: zones of faces with no data point within
+    *  open_missing x the median point spacing of their face point (missing_data.h) become holes
+    *  (end_contours.h), [0, 1000]; 0 keeps the surface closed. */
   double open_missing = 3.0;
+  /** \brief Iterations of deformation after the holes are opened, in which their contours move to
+    *  the border of the data (border_points.h), [0, 100000]; 0 leaves them where the faces were. */
+  int contour_iterations = 40;
   /** \brief Connected regions of fewer faces stay closed (sampling voids), >= 1 ... */
   int min_region = 3;
   /** \brief ... unless a face point is void_ratio times farther from the data (a hole, not a
@@ -193,7 +197,7 @@ struct ProgressInfo
   int iteration = 0;        ///< iterations done so far (all stages)
   int level = 0;            ///< refinement level
   int levels = 1;           ///< number of uniform levels of this run
-  int stage = 1;            ///< 1 approach, 2 uniform levels, 3 refinement, 4 coarsening cycle
+  int stage = 1;            ///< 1 approach, 2 uniform levels, 3 refinement, 4 coarsening cycle, 5 end contours
   std::size_t vertices = 0;
   double residual = 0;      ///< mean vertex-to-data distance
   double displacement = 0;  ///< mean displacement / mean edge length
@@ -229,8 +233,8 @@ struct ReconstructionInputs
 /** \brief Result of reconstructSurface(). */
 struct ReconstructionResult
 {
-  /** \brief The fitted mesh. Its face property "f:omitted" (uint8) flags the faces left out where
-    *  no data is near (CleanupParams::open_missing); pass it to toTriangleMesh() / toPolygonMesh(). */
+  /** \brief The fitted mesh; where no data is near it has holes (boundary faces) whose borders
+    *  were fitted to the border of the data (end contours, CleanupParams::open_missing). */
   SimplexMesh mesh;
   int iterations = 0;
   int levels = 0;
@@ -246,14 +250,14 @@ struct ReconstructionResult
   std::size_t removed_outliers = 0; ///< isolated points set aside (DataParams::outlier_factor)
   double noise_ratio = 0;    ///< estimated when DataParams::neighbors is 0, else 0
   int neighbors = 0;         ///< k of the target estimate used
-  std::size_t num_omitted_faces = 0;
+  std::size_t end_contours = 0;      ///< holes opened where there is no data (end_contours.h)
+  std::size_t opened_faces = 0;      ///< surface faces those holes replace
+  std::size_t zones_kept_closed = 0; ///< zones without data that could not be opened
   UntangleReport untangled;  ///< self-intersections before and after untangle()
   /** \brief The initial shape used (a sphere when the envelope failed or was not asked for). */
   InitialShape start = InitialShape::Sphere;
   /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
   Envelope envelope;
-  /** \brief The "f:omitted" property of mesh (an invalid handle when the surface is kept closed). */
-  FaceProperty<std::uint8_t> omittedFaces() const { return mesh.getFaceProperty<std::uint8_t>("f:omitted"); }
 };
 
 /** \brief Geodesic sphere enclosing points: centre of the bounding box, radius 1.05 x the largest

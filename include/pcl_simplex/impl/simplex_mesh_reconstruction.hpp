@@ -142,7 +142,7 @@ template <typename PointInT>
 void
 SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& output)
 {
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output, getOmittedFaces());
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output);
 }
 
 template <typename PointInT>
@@ -151,7 +151,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<Point
                                                            std::vector<pcl::Vertices>& polygons)
 {
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, getOmittedFaces());
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
   pcl::PointCloud<pcl::PointXYZ> xyz;
   pcl::fromPCLPointCloud2(mesh.cloud, xyz);
   points.resize(xyz.size());
