@@ -97,6 +97,8 @@ makeOptions(Settings& s)
     .real("-open_missing", p.cleanup.open_missing, Range::closed(0, 1000), "K",
           "leave out faces with no data point within K x the median point spacing\n"
           "(opens the surface where the data is missing), 0 = closed")
+    .integer("-contour_iterations", p.cleanup.contour_iterations, Range::closed(0, 100000), "N",
+             "iterations in which the contours of the opened holes move to the border of the data")
     .real("-outliers", p.data.outlier_factor, Range::openLow(1, 1e6).orZero(), "F",
           "ignore points whose 8th nearest neighbour is farther than F x the median\n"
           "8th-neighbour distance, 0 = keep all")

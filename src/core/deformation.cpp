@@ -23,6 +23,11 @@ constexpr double kMaxStepOverReferenceEdge = 2.0;
 /** A vertex's target is looked up again once it moved by this fraction of the mean edge length
   * since its last lookup. */
 constexpr double kRequeryFraction = 0.05;
+/** A contour vertex is attracted fully by the data's border within this many edge lengths (the
+  * holes were opened where no data lies within a few spacings: the border is near)... */
+constexpr double kBorderReach = 2.0;
+/** ... and not at all beyond this multiple of that (a border of another scan is no target). */
+constexpr double kBorderCutoff = 1.5;
 
 } // namespace
 
@@ -301,9 +306,9 @@ Deformer::step()
   const bool use_reverse = use_data && data_points_ != nullptr && !data_points_->empty() && params_.data_attraction > 0.0;
   if (use_reverse)
     computeReverseAttraction();
-  const bool use_border = border_ != nullptr && params_.beta > 0.0 && params_.distance > 0.0 && has_contour_;
+  const bool use_border = border_ != nullptr && params_.beta > 0.0 && has_contour_;
   if (use_border)
-    updateBorderTargets(search_radius);
+    updateBorderTargets(kBorderCutoff * kBorderReach * reference_edge_);
   ++steps_;
   internal_.resize(un);
   external_.resize(un);
@@ -365,6 +370,7 @@ Deformer::step()
       const double h = geometry_.height[v];
       double phi_star = phi;
       bool constrained = true;
+      bool big_cap = false;
       switch (params_.constraint) {
       case ShapeConstraint::NormalDiscontinuity:
         constrained = false;
@@ -377,15 +383,10 @@ Deformer::step()
         break;
       case ShapeConstraint::MeanCurvatureContinuity: {
         // sin phi* = r H*, on the cap branch of phi (paper §3.2; |phi| > pi/2 on the big cap).
-        // One guard: a foot outside the circumcircle (d > r) makes |phi| > pi/2 at any height, and
-        // a vertex on the far root there is a folded configuration, not a protrusion; on the big
-        // cap, a target curvature below its own sends it away without bound (a sphere shrinking
-        // onto an ellipsoid ended 18x farther from the data). Its reference angle is taken on the
-        // small-cap branch instead, which pulls it back toward its neighbours' plane.
         const double s = std::clamp(r * target_h_[v], -1.0, 1.0);
         phi_star = std::asin(s);
-        const bool folded = d > r && !isNearRoot(r, d, h);
-        if (std::abs(phi) > kPi / 2 && !folded)
+        big_cap = std::abs(phi) > kPi / 2;
+        if (big_cap)
           phi_star = (phi > 0 ? kPi : -kPi) - phi_star;
         break;
       }
@@ -395,32 +396,37 @@ Deformer::step()
       if (constrained) {
         // Normal force (L(r, d, phi*) - L(r, d, phi)) n, with L(r, d, phi) = h: evaluated on the
         // root the vertex is on, so phi* = phi gives exactly zero.
-        const double target = lFunction(r, d, phi_star, isNearRoot(r, d, h));
+        double target = lFunction(r, d, phi_star, isNearRoot(r, d, h));
+        // One guard: on the big cap, a target flatter than the vertex lies higher (the big cap of a
+        // larger sphere), and following it would lift the vertex without bound (a sphere shrinking
+        // onto an ellipsoid, or onto a one-sided scan, grew spikes and spindles); the vertex is never
+        // pushed outward there, only pulled in when its neighbours are more curved. Zero force where
+        // the constraint holds, continuous across it.
+        if (big_cap && (target - h) * h > 0.0)
+          target = h;
         f_int += (target - h) * nrm;
       }
     }
 
-    // External force: toward the target, projected on the normal (eq. 7); a contour vertex goes
-    // to the nearest point of the data's border, across the contour (not along it).
+    // External force: toward the target, projected on the normal (eq. 7); a contour vertex is also
+    // pulled within the surface, across the contour, to the nearest point of the data's border.
     Vec3 f_ext{0, 0, 0};
     double dist = -1.0;
-    if (use_border && contour != kNoContour && border_found_[v]) {
-      const Vec3 a = pos[mesh_.neighbor(vid, contour).idx()], b = pos[mesh_.neighbor(vid, (contour + 1) % 3).idx()];
-      const Vec3 t = normalized(b - a);
-      const Vec3 pm = border_target_[v] - p;
-      dist = norm(pm);
-      f_ext = stiffness(dist / D) * (pm - dot(pm, t) * t);
-      ++found;
-      sum_dist += dist;
-      max_dist = std::max(max_dist, dist);
-    }
-    else if (use_data && !degenerate && found_[v]) {
+    if (use_data && !degenerate && found_[v]) {
       const Vec3 pm = target_[v] - p;
       dist = norm(pm);
       f_ext = (stiffness(dist / D) * dot(pm, nrm)) * nrm;
       ++found;
       sum_dist += dist;
       max_dist = std::max(max_dist, dist);
+    }
+    if (use_border && contour != kNoContour && border_found_[v] && !degenerate) {
+      const Vec3 a = pos[mesh_.neighbor(vid, contour).idx()], b = pos[mesh_.neighbor(vid, (contour + 1) % 3).idx()];
+      const Vec3 t = normalized(b - a);
+      Vec3 pm = border_target_[v] - p;
+      pm -= dot(pm, t) * t;
+      pm -= dot(pm, nrm) * nrm;
+      f_ext += stiffness(norm(pm) / (kBorderReach * reference_edge_)) * pm;
     }
     if (use_reverse && reverse_count_[v] > 0) {
       const Vec3& rv = reverse_[v];

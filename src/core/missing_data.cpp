@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/missing_data.h>
 #include <pcl_simplex/core/triangulation.h>
 
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <string>
 
 namespace pcl_simplex {
@@ -53,34 +55,42 @@ facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double
   std::vector<std::uint8_t> away(mesh.faceCapacity(), 0);
   std::vector<FaceId> faces;
   std::vector<Vec3> points;
+  std::vector<double> reach; // per face: max(max_distance, twice its sagitta)
+  double largest = max_distance;
   for (FaceId f : mesh.faces())
     if (!mesh.isBoundary(f)) {
       faces.push_back(f);
-      points.push_back(facePoint(mesh, f));
+      const Vec3 c = facePoint(mesh, f);
+      points.push_back(c);
+      // The face point of a face lying on curved data is off it by the face's sagitta,
+      // radius^2 |H| / 2 over a sphere of curvature H; twice that is still on the data.
+      double radius = 0.0, curvature = 0.0;
+      for (VertexId v : mesh.faceVertices(f)) {
+        radius += norm(mesh.position(v) - c);
+        curvature += std::abs(vertexGeometry(mesh, v).mean_curvature);
+      }
+      radius /= mesh.faceDegree(f);
+      curvature /= mesh.faceDegree(f);
+      reach.push_back(std::max(max_distance, radius * radius * curvature));
+      largest = std::max(largest, reach.back());
     }
   std::vector<Vec3> closest(points.size());
   std::vector<std::uint8_t> found(points.size(), 0);
-  data.closestBatch(points.data(), points.size(), max_distance, closest.data(), found.data());
-  for (std::size_t k = 0; k < faces.size(); ++k)
-    away[faces[k].idx()] = found[k] ? 0 : 1;
+  data.closestBatch(points.data(), points.size(), (void_distance > max_distance ? void_distance / max_distance : 1.0) * largest,
+                    closest.data(), found.data());
+  std::vector<double> dist(points.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    if (found[k])
+      dist[k] = norm(closest[k] - points[k]);
+    away[faces[k].idx()] = dist[k] <= reach[k] ? 0 : 1;
+  }
   if (min_region <= 1)
     return away;
   // Faces of a small region that are farther than void_distance from the data: no sampling void.
   std::vector<std::uint8_t> deep(mesh.faceCapacity(), 0);
-  if (void_distance > max_distance && std::isfinite(void_distance)) {
-    std::vector<Vec3> far_points;
-    std::vector<FaceId> far_faces;
+  if (void_distance > max_distance && std::isfinite(void_distance))
     for (std::size_t k = 0; k < faces.size(); ++k)
-      if (!found[k]) {
-        far_faces.push_back(faces[k]);
-        far_points.push_back(points[k]);
-      }
-    std::vector<std::uint8_t> near(far_points.size(), 0);
-    closest.resize(far_points.size());
-    data.closestBatch(far_points.data(), far_points.size(), void_distance, closest.data(), near.data());
-    for (std::size_t k = 0; k < far_faces.size(); ++k)
-      deep[far_faces[k].idx()] = near[k] ? 0 : 1;
-  }
+      deep[faces[k].idx()] = dist[k] > reach[k] * (void_distance / max_distance) ? 1 : 0;
   // Unflag the connected regions (across edges) of fewer than min_region faces.
   std::vector<std::uint8_t> seen(mesh.faceCapacity(), 0);
   std::vector<FaceId> region, stack;

@@ -336,6 +336,7 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   const std::vector<Vec3> pts = ellipsoidPoints(5000, a, b, c, 12);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere; // the schedule from a sphere is what these tests check
   p.approach.initial_vertices = 180;
   p.max_vertices = 800;
   p.dynamics.iterations = 150;
@@ -391,6 +392,7 @@ ReconstructionParams
 coarseningParams(int max_vertices)
 {
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere; // the schedule from a sphere is what these tests check
   p.approach.initial_vertices = 180;
   p.max_vertices = max_vertices;
   p.dynamics.iterations = 100;
@@ -407,6 +409,7 @@ TEST(Reconstruction, AdaptiveRefinementAddsVerticesWhereTheFitIsPoor)
   const std::vector<Vec3> pts = bumpySpherePoints(8000, 14);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere; // the schedule from a sphere is what these tests check
   p.approach.initial_vertices = 180;
   p.max_vertices = 1500;
   p.dynamics.iterations = 120;
@@ -473,6 +476,7 @@ TEST(Reconstruction, NeverMoreVerticesThanDataPoints)
   const std::vector<Vec3> pts = ellipsoidPoints(300, 1.0, 1.0, 1.0, 5);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere;
   p.approach.initial_vertices = 80;
   p.max_vertices = 5000;
   p.dynamics.iterations = 60;
@@ -495,6 +499,7 @@ TEST(Reconstruction, CancelAndBadInput)
   const std::vector<Vec3> pts = ellipsoidPoints(500, 1.0, 1.0, 1.0, 13);
   BruteForceClosestPoint data(pts);
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere;
   p.approach.initial_vertices = 80;
   p.max_vertices = 100;
   ReconstructionInputs in;

@@ -13,8 +13,8 @@
  *
  * phi* follows the shape constraint: normal discontinuity (phi* = phi, no normal force), normal
  * continuity (phi* = 0), mean-curvature continuity with rigidity s (H* = mean of H over rings 1..s,
- * sin phi* = r H*, on the cap branch of phi: pi - asin when |phi| > pi/2, except for a folded
- * vertex, whose foot lies outside the circumcircle on the far root), shape memory (phi* = the
+ * sin phi* = r H*, on the cap branch of phi: pi - asin when |phi| > pi/2; on the big cap the
+ * normal force only ever pulls inward, see the guard in deformation.cpp), shape memory (phi* = the
  * reference angle, eps~ = the reference metrics). L(r, d, phi*) is taken on the root of the
  * vertex's own configuration (lFunction()'s near_root argument), so a vertex that satisfies its
  * constraint gets exactly no normal force, on either cap and with its foot inside or outside the

@@ -6,12 +6,14 @@
  * follow. Zones of faces far from the data (facesAwayFromData()) are removed by real topology
  * operators, so the result has holes whose borders are contours of the mesh, which then deform to
  * the border of the data (the Deformer's contour forces, deformation.h):
- *  1. inside each connected zone, edges between two zone faces are removed (removeEdge()), which
- *     merges the zone's faces and removes its interior vertices; a zone merged into one face
- *     becomes a hole (openFace());
- *  2. a zone that cannot be merged into one face (removeEdge() refuses where it would pinch the
- *     surface) is cut along its borders (cut()), and the pieces made only of zone faces are deleted.
- * A zone that touches an existing hole, or whose cut is refused, stays closed (reported).
+ *  1. each zone is cut off along its borders (cut()) and the piece made of zone faces deleted; where
+ *     a border has a chord (a vertex whose third neighbour is on a border too, where the zone or
+ *     its outside is one face thin), the zone takes in the faces around the chord's ends, which
+ *     moves the border around them, and the cut is tried again (6 times);
+ *  2. failing that, the zone's faces are merged by edge removals (removeEdge(), which refuses
+ *     where it would pinch the surface) and, if one face is left, it becomes a hole (openFace()).
+ * A zone next to an existing hole (a previous zone's, or the mesh's own) is joined to it. A zone
+ * whose faces can neither be merged nor cut off stays closed (reported).
  */
 #pragma once
 
@@ -26,7 +28,7 @@ namespace pcl_simplex {
 struct ZoneOpening
 {
   std::size_t zones = 0;          ///< connected zones given
-  std::size_t holes = 0;          ///< holes made
+  std::size_t holes = 0;          ///< holes made (a zone joined to an existing hole makes none)
   std::size_t faces_removed = 0;  ///< surface faces the holes replace (zone faces at the start)
   std::size_t kept_closed = 0;    ///< zones left closed (see the file documentation)
 };

@@ -28,9 +28,12 @@ namespace pcl_simplex {
 double medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples = 4000);
 
 /** \brief Flags (indexed by face id, size faceCapacity()) of the live surface faces whose face
-  *  point has no data point within max_distance, in connected regions (faces sharing edges) of at
-  *  least min_region faces, or in smaller regions that hold a face with no data within
-  *  void_distance. Boundary and dead faces are never flagged.
+  *  point has no data point within max(max_distance, twice the face's sagitta), in connected
+  *  regions (faces sharing edges) of at least min_region faces, or in smaller regions that hold a
+  *  face with no data within void_distance / max_distance times that reach. Boundary and dead faces
+  *  are never flagged. The sagitta r^2 |H| / 2 (r the mean distance from the face point to the
+  *  face's vertices, H their mean curvature) counts because the face point of a coarse face lying
+  *  on curved data is off it by that much; a flat membrane spanning a gap has none.
   *
   *  The region size separates missing data from sampling voids: even an unstructured (Poisson)
   *  sample leaves a few isolated empty spots larger than 3 x its median spacing, one face wide,
