@@ -14,6 +14,7 @@ add_executable(test_core
   core/test_properties.cpp
   core/test_envelope.cpp
   core/test_topology_cut.cpp
+  core/test_thread_tuner.cpp
   core/test_untangle.cpp
   core/test_meshes.cpp
   core/test_point_triangle.cpp

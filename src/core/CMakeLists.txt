@@ -9,6 +9,7 @@ add_library(pcl_simplex_core
   closest_point.cpp
   neighborhoods.cpp
   solver_state.cpp
+  thread_tuner.cpp
   deformation.cpp
   subdivision.cpp
   reconstruction.cpp

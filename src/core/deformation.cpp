@@ -5,6 +5,7 @@
 #include "point_rtree.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -73,6 +74,7 @@ Deformer::setParams(const DeformationParams& params)
   params.validate();
   params_ = params;
   threads_ = detail::threadCount(params_.threads);
+  fixed_threads_ = threads_;
 }
 
 void
@@ -290,6 +292,21 @@ Deformer::updateBorderTargets(double radius)
 StepReport
 Deformer::step()
 {
+  const bool tuned = tuner_ != nullptr && params_.threads == 0;
+  if (!tuned)
+    return stepWith(fixed_threads_);
+  const int threads = tuner_->next();
+  const auto start = std::chrono::steady_clock::now();
+  const StepReport r = stepWith(threads);
+  tuner_->record(threads, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                 mesh_.numVertices());
+  return r;
+}
+
+StepReport
+Deformer::stepWith(int threads)
+{
+  threads_ = threads;
   refreshTopologyCaches();
   const long n = static_cast<long>(mesh_.vertexCapacity());
   const std::size_t un = static_cast<std::size_t>(n);

@@ -269,7 +269,7 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
     occupied[grid.index(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)),
                         static_cast<int>(std::lround(q.z)))] = 1;
   }
-  const std::vector<float> to_data = detail::squaredDistanceTransform(grid, occupied);
+  const std::vector<float> to_data = detail::squaredDistanceTransform(grid, occupied, params.threads);
   std::vector<std::uint8_t> shell(grid.size()), outside;
   int radius = 0;
   for (int r = 1; r <= r_limit; r = std::max(r + 1, static_cast<int>(std::lround(r * 1.5)))) {
@@ -298,8 +298,8 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
   std::vector<std::uint8_t> inside(grid.size());
   for (std::size_t v = 0; v < grid.size(); ++v)
     inside[v] = outside[v] ? 0 : 1;
-  const std::vector<float> to_outside = detail::squaredDistanceTransform(grid, outside);
-  const std::vector<float> to_inside = detail::squaredDistanceTransform(grid, inside);
+  const std::vector<float> to_outside = detail::squaredDistanceTransform(grid, outside, params.threads);
+  const std::vector<float> to_inside = detail::squaredDistanceTransform(grid, inside, params.threads);
   const float erosion = static_cast<float>(radius - 1);
   std::vector<float> g(grid.size());
   for (std::size_t v = 0; v < grid.size(); ++v) {

@@ -45,12 +45,12 @@ std::vector<double>
 currentCriterion(const FitContext& fit, const DeformationParams& dp)
 {
   SimplexGeometry geometry;
-  computeGeometry(fit.mesh, geometry, fit.params.threads);
+  computeGeometry(fit.mesh, geometry, fit.threads());
   const std::size_t capacity = fit.mesh.vertexCapacity();
   std::vector<Vec3> target(capacity);
   std::vector<std::uint8_t> found(capacity, 0);
   nearestMeanBatch(*fit.data.query, fit.mesh.positions().data(), capacity, static_cast<std::size_t>(dp.neighbors),
-                   dp.cutoff * dp.distance, target.data(), found.data(), fit.params.threads);
+                   dp.cutoff * dp.distance, target.data(), found.data(), fit.threads());
   std::vector<double> distance(capacity, -1.0);
   for (VertexId v : fit.mesh.vertices())
     if (found[v.idx()])
@@ -60,8 +60,9 @@ currentCriterion(const FitContext& fit, const DeformationParams& dp)
 
 } // namespace
 
-FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionParams& p, const ProgressCallback& cb)
-: mesh(m), data(d), params(p), progress(cb)
+FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionParams& p, const ProgressCallback& cb,
+                       ThreadTuner& t)
+: mesh(m), data(d), params(p), progress(cb), tuner(t)
 {
   // The mesh never gets more vertices than the data has points.
   budget = std::max(mesh.numVertices(), std::min(static_cast<std::size_t>(params.max_vertices), data.points.size()));
@@ -84,7 +85,7 @@ FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionPar
 
 FitData
 prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params, const ReconstructionInputs& inputs,
-            ReconstructionResult& result)
+            ReconstructionResult& result, int threads)
 {
   FitData data;
   if (inputs.query != nullptr) {
@@ -93,7 +94,7 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   }
   else {
     if (params.data.outlier_factor > 0.0) {
-      const std::vector<std::uint8_t> isolated = findIsolatedPoints(points, kOutlierNeighbors, params.data.outlier_factor);
+      const std::vector<std::uint8_t> isolated = findIsolatedPoints(points, kOutlierNeighbors, params.data.outlier_factor, threads);
       data.points.reserve(points.size());
       for (std::size_t i = 0; i < points.size(); ++i)
         if (!isolated[i])
@@ -112,7 +113,7 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   }
   int k = params.data.neighbors;
   if (k == 0) {
-    result.noise_ratio = estimateNoiseRatio(data.points);
+    result.noise_ratio = estimateNoiseRatio(data.points, 16, 2000, threads);
     k = neighborsForNoise(result.noise_ratio);
   }
   k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
@@ -152,6 +153,7 @@ deform(FitContext& fit, const Run& run, int max_iterations)
   deformer.setData(fit.data.query);
   deformer.setNormalLineData(fit.normal_line);
   deformer.setDataPoints(&fit.data.points);
+  deformer.setThreadTuner(&fit.tuner);
   const AdaptationParams& adapt = fit.params.adaptation;
   const bool adapting = run.adaptive && adapt.gamma > 0.0;
   const int min_iterations = adapting ? std::min(max_iterations, kAdaptationCycles * adapt.every) : 0;
@@ -283,7 +285,7 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
     return;
   const CleanupParams& c = fit.params.cleanup;
   if (c.untangle_passes > 0) {
-    const BvhIntersectionFinder bvh(fit.params.threads);
+    const BvhIntersectionFinder bvh(fit.threads());
     UntangleParams up;
     up.passes = c.untangle_passes;
     result.untangled = untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
@@ -307,7 +309,7 @@ void
 fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result)
 {
   // The border of the data, indexed: the contours' targets.
-  const std::vector<std::uint8_t> flags = findBorderPoints(fit.data.points, 32, 0.5, fit.params.threads);
+  const std::vector<std::uint8_t> flags = findBorderPoints(fit.data.points, 32, 0.5, fit.threads());
   std::vector<Vec3> border;
   for (std::size_t i = 0; i < flags.size(); ++i)
     if (flags[i])
@@ -324,6 +326,7 @@ fitContours(FitContext& fit, const IntersectionFinder* intersections, Reconstruc
   deformer.setNormalLineData(fit.normal_line);
   deformer.setDataPoints(&fit.data.points);
   deformer.setBorderData(border_query.get());
+  deformer.setThreadTuner(&fit.tuner);
   for (int it = 0; it < fit.params.cleanup.contour_iterations && !fit.cancelled; ++it) {
     const StepReport r = deformer.step();
     ++fit.iterations;
@@ -341,7 +344,7 @@ fitContours(FitContext& fit, const IntersectionFinder* intersections, Reconstruc
   }
   // The contours moved: smooth away any crossing they made.
   if (fit.params.cleanup.untangle_passes > 0) {
-    const BvhIntersectionFinder bvh(fit.params.threads);
+    const BvhIntersectionFinder bvh(fit.threads());
     UntangleParams up;
     up.passes = fit.params.cleanup.untangle_passes;
     const UntangleReport again = untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);

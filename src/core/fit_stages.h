@@ -35,12 +35,15 @@ struct Run
 struct FitContext
 {
   FitContext(SimplexMesh& mesh, const FitData& data, const ReconstructionParams& params,
-             const ProgressCallback& progress);
+             const ProgressCallback& progress, ThreadTuner& tuner);
   SimplexMesh& mesh;
   const FitData& data;
   const ReconstructionParams& params;
   const ProgressCallback& progress;
   const NormalLineQuery* normal_line = nullptr; ///< image targets instead of the nearest points
+  ThreadTuner& tuner;             ///< the threads of the steps when params.threads is 0
+  /** The threads of the parallel work outside the steps: the parameter, or the tuner's choice. */
+  int threads() const { return params.threads > 0 ? params.threads : tuner.best(); }
   int levels = 1;                 ///< uniform levels (level 0 is the initial mesh)
   std::size_t budget = 0;         ///< vertex budget
   double initial_face_area = 0.0; ///< mean surface-face area of the initial mesh: the refinement unit
@@ -52,7 +55,7 @@ struct FitContext
 
 /** Stage 0: set isolated points aside, choose k from the noise, index the points. */
 FitData prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
-                    const ReconstructionInputs& inputs, ReconstructionResult& result);
+                    const ReconstructionInputs& inputs, ReconstructionResult& result, int threads);
 /** Stage 1: the rigid approach (level 0, large D, no adaptation). */
 void approach(FitContext& fit);
 /** Stage 2: uniform 1-to-4 levels, rigidity and D falling, metrics adapting. */

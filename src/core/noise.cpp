@@ -1,6 +1,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/noise.h>
 
+#include "parallel.h"
 #include "point_rtree.h"
 
 #include <algorithm>
@@ -30,7 +31,7 @@ smallestSymmetricEigenvalue(double a00, double a01, double a02, double a11, doub
 }
 
 double
-estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_samples)
+estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_samples, int threads)
 {
   if (k < 3 || k > 64)
     throw InvalidInputError("noise ratio: k = " + std::to_string(k) + ", expected 3 to 64");
@@ -49,7 +50,7 @@ estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_sampl
     samples.push_back(i);
   const long n = static_cast<long>(samples.size());
   std::vector<double> spacing(samples.size(), 0.0), residual(samples.size(), 0.0);
-#pragma omp parallel
+#pragma omp parallel num_threads(detail::threadCount(threads))
   {
     std::vector<detail::RTreeEntry> hit;
 #pragma omp for schedule(dynamic, 64)

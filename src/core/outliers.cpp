@@ -1,6 +1,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/outliers.h>
 
+#include "parallel.h"
 #include "point_rtree.h"
 
 #include <algorithm>
@@ -18,7 +19,7 @@ checkIsolatedPointParameters(int k, double factor)
 }
 
 std::vector<std::uint8_t>
-findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor)
+findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor, int threads)
 {
   checkIsolatedPointParameters(k, factor);
   std::vector<std::uint8_t> isolated(points.size(), 0);
@@ -31,7 +32,7 @@ findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor)
   const detail::PointRTree tree = detail::buildPointRTree(points);
   const long n = static_cast<long>(points.size());
   std::vector<double> kth(points.size(), 0.0);
-#pragma omp parallel
+#pragma omp parallel num_threads(detail::threadCount(threads))
   {
     std::vector<detail::RTreeEntry> hit;
 #pragma omp for schedule(dynamic, 1024)

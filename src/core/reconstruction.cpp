@@ -101,14 +101,14 @@ namespace {
   * the enclosing sphere. */
 SimplexMesh
 initialMesh(const detail::FitData& data, const ReconstructionParams& params, const ReconstructionInputs& inputs,
-            ReconstructionResult& result)
+            ReconstructionResult& result, int threads)
 {
   if (inputs.initial != nullptr)
     return *inputs.initial;
   if (params.approach.start == InitialShape::Envelope) {
     EnvelopeParams ep = params.approach.envelope;
     ep.vertices = std::max(20, std::min(ep.vertices, params.max_vertices / 2));
-    ep.threads = params.threads;
+    ep.threads = threads;
     result.envelope = buildEnvelope(data.points, data.spacing, ep);
     if (result.envelope.ok && result.envelope.mesh.numVertices() <= static_cast<std::size_t>(params.max_vertices)) {
       result.start = InitialShape::Envelope;
@@ -148,9 +148,14 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
                             " vertices, above max vertices = " + std::to_string(params.max_vertices));
 
   ReconstructionResult result;
-  const detail::FitData data = detail::prepareData(input_points, params, inputs, result);
-  result.mesh = initialMesh(data, params, inputs, result);
-  detail::FitContext fit(result.mesh, data, params, inputs.progress);
+  // One thread or all: timed on a short loop now, then on the deformation steps (thread_tuner.h).
+  ThreadTuner tuner(params.threads);
+  if (params.threads == 0)
+    tuner.calibrate();
+  const int threads = params.threads > 0 ? params.threads : tuner.best();
+  const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads);
+  result.mesh = initialMesh(data, params, inputs, result, threads);
+  detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;

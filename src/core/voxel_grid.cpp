@@ -1,5 +1,7 @@
 #include "voxel_grid.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <limits>
 
@@ -47,7 +49,7 @@ transform1d(const float* f, int n, float* d, std::vector<int>& v, std::vector<do
 } // namespace
 
 std::vector<float>
-squaredDistanceTransform(const VoxelGrid& g, const std::vector<std::uint8_t>& feature)
+squaredDistanceTransform(const VoxelGrid& g, const std::vector<std::uint8_t>& feature, int threads)
 {
   std::vector<float> d(g.size());
   for (std::size_t i = 0; i < d.size(); ++i)
@@ -58,7 +60,7 @@ squaredDistanceTransform(const VoxelGrid& g, const std::vector<std::uint8_t>& fe
     const int n = dims[axis];
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
     const long lines = static_cast<long>(dims[a]) * dims[b];
-#pragma omp parallel
+#pragma omp parallel num_threads(detail::threadCount(threads))
     {
       std::vector<float> f(static_cast<std::size_t>(n)), out(static_cast<std::size_t>(n));
       std::vector<double> z;

@@ -27,7 +27,8 @@ struct VoxelGrid
 /** Squared Euclidean distance, in voxels^2, from every voxel to the nearest voxel with
   * feature[v] != 0 (exact, separable: Felzenszwalb and Huttenlocher 2012); a large value when
   * there is no feature voxel. */
-std::vector<float> squaredDistanceTransform(const VoxelGrid& grid, const std::vector<std::uint8_t>& feature);
+std::vector<float> squaredDistanceTransform(const VoxelGrid& grid, const std::vector<std::uint8_t>& feature,
+                                             int threads = 0);
 
 /** The voxels reachable from voxel 0 through 6-connected voxels with blocked[v] == 0 (1 = reached). */
 std::vector<std::uint8_t> floodFill(const VoxelGrid& grid, const std::vector<std::uint8_t>& blocked);

@@ -40,6 +40,7 @@
 #include <pcl_simplex/core/neighborhoods.h>
 #include <pcl_simplex/core/simplex_mesh.h>
 #include <pcl_simplex/core/solver_state.h>
+#include <pcl_simplex/core/thread_tuner.h>
 
 #include <array>
 #include <vector>
@@ -91,7 +92,8 @@ struct DeformationParams
   /** \brief Steps between exact re-assignments of data points to their nearest vertex, >= 1 (in
     *  between, each assignment follows its vertex by greedy descent on the mesh). */
   int reassign_every = 50;
-  /** \brief OpenMP threads of the step's parallel loops, >= 0; 0 = OpenMP's default. */
+  /** \brief OpenMP threads of the step's parallel loops, >= 0; 0 = OpenMP's default, or the choice
+    *  of a ThreadTuner when one is set (Deformer::setThreadTuner()). */
   int threads = 0;
   /** \brief Throws InvalidInputError naming the first parameter out of range. */
   void validate() const;
@@ -146,6 +148,9 @@ public:
     data_points_ = points;
     assignment_revision_ = 0;
   }
+  /** \brief Let tuner choose the threads of each step (when DeformationParams::threads is 0) and
+    *  time the steps for it. Not owned; may be shared by the Deformers of one fit. */
+  void setThreadTuner(ThreadTuner* tuner) { tuner_ = tuner; }
   /** \brief The data for the reverse attraction set with setDataPoints (or nullptr). */
   const std::vector<Vec3>* dataPoints() const { return data_points_; }
 
@@ -162,6 +167,7 @@ public:
   const std::vector<Vec3>& externalForce() const { return external_; }
 
 private:
+  StepReport stepWith(int threads);
   void refreshTopologyCaches();
   void computeTargetCurvature();
   void computeReverseAttraction();
@@ -177,7 +183,9 @@ private:
   std::vector<Vec3> border_target_;
   std::vector<std::uint8_t> border_found_;
   const std::vector<Vec3>* data_points_ = nullptr;
-  int threads_ = 1;
+  int threads_ = 1;       ///< threads of the current step
+  int fixed_threads_ = 1; ///< threads from the parameters
+  ThreadTuner* tuner_ = nullptr;
   // Caches of connectivity, valid while mesh_.revision() equals their stamp.
   std::uint64_t topology_revision_ = 0;
   int neighborhood_rings_ = 0;

@@ -29,6 +29,7 @@ void checkIsolatedPointParameters(int k, double factor);
   * \param[in] factor > 1
   * \return all zeros when there are at most k points
   * \throw InvalidInputError on a non-finite point or a parameter out of range */
-std::vector<std::uint8_t> findIsolatedPoints(const std::vector<Vec3>& points, int k = 8, double factor = 3.0);
+std::vector<std::uint8_t> findIsolatedPoints(const std::vector<Vec3>& points, int k = 8, double factor = 3.0,
+                                             int threads = 0);
 
 } // namespace pcl_simplex
