@@ -33,6 +33,7 @@ endif()
 
 find_package(OpenMP)
 find_package(Boost 1.71 REQUIRED) # header-only parts (Boost.Geometry R-tree in the core)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE) # header-only, inside the core's sources (not its headers)
 
 # Real third-party data (read-only) beside the repository; tests skip what is missing.
 set(PCL_SIMPLEX_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH

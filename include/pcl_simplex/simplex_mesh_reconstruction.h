@@ -55,6 +55,10 @@ public:
   // documentation, include/pcl_simplex/core/reconstruction.h, for ranges and the reasons of the
   // defaults); getParameters() / setParameters() read and write all of them at once.
 
+  /** \brief What the fit starts from without an initial mesh: the envelope of the data (its genus;
+    *  a plane patch when the data encloses no volume), a sphere, or a plane patch. */
+  inline void setInitialShape(pcl_simplex::InitialShape shape) { params_.approach.start = shape; }
+  inline pcl_simplex::InitialShape getInitialShape() const { return params_.approach.start; }
   /** \brief Vertices of the initial geodesic sphere, rounded to 20 n^2 (default 500). */
   inline void setInitialVertices(int n) { params_.approach.initial_vertices = n; }
   inline int getInitialVertices() const { return params_.approach.initial_vertices; }

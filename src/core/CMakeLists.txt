@@ -16,6 +16,7 @@ add_library(pcl_simplex_core
   fit_stages.cpp
   envelope.cpp
   border_points.cpp
+  plane_start.cpp
   end_contours.cpp
   voxel_grid.cpp
   rtree_closest_point.cpp
@@ -42,7 +43,7 @@ target_compile_features(pcl_simplex_core PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_simplex_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
-target_link_libraries(pcl_simplex_core PRIVATE Boost::headers)
+target_link_libraries(pcl_simplex_core PRIVATE Boost::headers Eigen3::Eigen)
 pcl_simplex_set_warnings(pcl_simplex_core)
 install(TARGETS pcl_simplex_core EXPORT pcl_simplexTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

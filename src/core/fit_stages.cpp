@@ -70,12 +70,10 @@ FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionPar
   // refinement, where the fit needs it. Without refinement the whole budget goes to uniform levels.
   const std::size_t uniform_budget = budget / (params.refinement.threshold > 0.0 ? 2 : 1);
   levels = 1;
-  for (std::size_t v = mesh.numVertices(); 4 * v <= uniform_budget; v *= 4)
-    ++levels;
-  if (!mesh.isClosed() && levels > 1)
-    throw InvalidInputError("the initial mesh is open; uniform refinement levels need a closed mesh (set max "
-                            "vertices below " + std::to_string(8 * mesh.numVertices()) +
-                            ", 8x its vertex count, or refine to 0 and below 4x)");
+  // Uniform levels subdivide closed meshes; an open start is refined adaptively only.
+  if (mesh.isClosed())
+    for (std::size_t v = mesh.numVertices(); 4 * v <= uniform_budget; v *= 4)
+      ++levels;
   double area = 0.0;
   for (FaceId f : mesh.faces())
     if (!mesh.isBoundary(f))
@@ -100,9 +98,10 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
         if (!isolated[i])
           data.points.push_back(points[i]);
       result.removed_outliers = points.size() - data.points.size();
-      if (data.points.size() < 4)
+      if (data.points.size() < kMinFitPoints)
         throw InvalidInputError("only " + std::to_string(data.points.size()) +
-                                " points are left after setting isolated points aside, at least 4 are needed");
+                                " points are left after setting isolated points aside, at least " +
+                                std::to_string(kMinFitPoints) + " are needed");
     }
     else
       data.points = points;

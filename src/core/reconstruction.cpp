@@ -5,6 +5,7 @@
 #include <pcl_simplex/core/missing_data.h>
 #include <pcl_simplex/core/noise.h>
 #include <pcl_simplex/core/outliers.h>
+#include <pcl_simplex/core/plane_start.h>
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/subdivision.h>
 
@@ -97,14 +98,21 @@ enclosingSphere(const std::vector<Vec3>& points, int vertices)
 
 namespace {
 
-/** The given mesh, else the envelope of the data (when asked for and it encloses a volume), else
-  * the enclosing sphere. */
+/** The given mesh, else the shape asked for: the envelope of the data (a plane patch when the data
+  * encloses no volume), a sphere or a plane patch. */
 SimplexMesh
 initialMesh(const detail::FitData& data, const ReconstructionParams& params, const ReconstructionInputs& inputs,
             ReconstructionResult& result, int threads)
 {
   if (inputs.initial != nullptr)
     return *inputs.initial;
+  const std::size_t budget = std::min(static_cast<std::size_t>(params.max_vertices), data.points.size());
+  auto plane = [&]() {
+    result.start = InitialShape::Plane;
+    return planeOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)));
+  };
+  if (params.approach.start == InitialShape::Plane)
+    return plane();
   if (params.approach.start == InitialShape::Envelope) {
     EnvelopeParams ep = params.approach.envelope;
     ep.vertices = std::max(20, std::min(ep.vertices, params.max_vertices / 2));
@@ -116,11 +124,15 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
       result.envelope.mesh = SimplexMesh();
       return mesh;
     }
+    const bool encloses = result.envelope.ok;
     if (result.envelope.ok)
       result.envelope.reason = "the envelope keeps " + std::to_string(result.envelope.mesh.numVertices()) +
                                " vertices to hold its topology, above max vertices";
     result.envelope.ok = false;
     result.envelope.mesh = SimplexMesh();
+    // Data that encloses no volume (a single view, a flat object) starts from a plane.
+    if (!encloses)
+      return plane();
   }
   result.start = InitialShape::Sphere;
   return enclosingSphere(data.points, params.approach.initial_vertices);
@@ -133,8 +145,9 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
                    const ReconstructionInputs& inputs)
 {
   params.validate();
-  if (input_points.size() < 4)
-    throw InvalidInputError("only " + std::to_string(input_points.size()) + " data points, expected at least 4");
+  if (input_points.size() < kMinFitPoints)
+    throw InvalidInputError("only " + std::to_string(input_points.size()) + " data points, expected at least " +
+                            std::to_string(kMinFitPoints));
   const Bounds bounds = computeBounds(input_points);
   if (!(bounds.diagonal() > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");

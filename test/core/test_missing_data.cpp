@@ -253,6 +253,7 @@ TEST(EndContours, TheHoleOfAFitFollowsTheBorderOfTheData)
       pts.push_back(p);
   }
   ReconstructionParams params;
+  params.approach.start = InitialShape::Sphere; // a closed model, opened where there is no data
   params.max_vertices = 3000;
   params.dynamics.iterations = 120;
   // The mean distance of the hole's contour vertices to the rim, and the mesh's mean edge length.

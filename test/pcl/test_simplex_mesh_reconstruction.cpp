@@ -90,6 +90,7 @@ TEST(SimplexMeshReconstruction, OpensTheSurfaceWhereDataIsMissing)
       cloud->push_back(p);
   pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
   fastParameters(s);
+  s.setInitialShape(pcl_simplex::InitialShape::Sphere); // a closed model, opened where the data is missing
   s.setInputCloud(cloud);
   pcl::PolygonMesh open_mesh;
   s.reconstruct(open_mesh);

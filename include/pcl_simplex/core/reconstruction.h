@@ -80,8 +80,10 @@ struct DynamicsParams
 /** \brief What the fit starts from when no initial mesh is given. */
 enum class InitialShape
 {
-  Envelope, ///< the envelope of the data (envelope.h): its genus; a sphere when the data encloses no volume
-  Sphere    ///< a geodesic sphere enclosing the data (genus 0)
+  Envelope, ///< the envelope of the data (envelope.h), with its genus; a plane patch when the data
+            ///< encloses no volume (a single view, a flat object)
+  Sphere,   ///< a geodesic sphere enclosing the data (genus 0)
+  Plane     ///< a plane patch over the data (plane_start.h), open
 };
 
 /** \brief Stage 1: the rigid approach from the initial mesh. */
@@ -172,7 +174,8 @@ struct CleanupParams
 struct ReconstructionParams
 {
   /** \brief Upper bound on the vertex count of the result, 20 to 5e7: uniform levels while 4 V <=
-    *  max_vertices / 2 (max_vertices when refinement is off), then adaptive refinement up to it.
+    *  max_vertices / 2 (max_vertices when refinement is off; an open initial mesh has no uniform
+    *  levels, and a plane patch starts with max_vertices / 4), then adaptive refinement up to it.
     *  Also never above the number of data points: beyond that, vertices have no data of their own
     *  and crumple between the samples. The initial mesh must not exceed it. */
   int max_vertices = 20000;
@@ -270,8 +273,12 @@ int sphereVertexCount(int vertices);
 /** \brief The index the fit builds by default: a Boost.Geometry R-tree (any k). */
 std::unique_ptr<ClosestPointQuery> makeRTreeClosestPoint(const std::vector<Vec3>& points);
 
+/** \brief Smallest number of data points of a fit: the mesh never has more vertices than the
+  *  data has points, and a simplex mesh of fewer vertices cannot represent a surface. */
+constexpr std::size_t kMinFitPoints = 20;
+
 /** \brief Fit a simplex mesh to points (see the file documentation for the stages).
-  * \param[in] points finite data points (>= 4, non-zero extent)
+  * \param[in] points finite data points (>= kMinFitPoints, not collinear)
   * \param[in] params one parameter struct per stage
   * \param[in] inputs initial mesh, progress callback, index and crossing-triangle search
   * \throw InvalidInputError for bad data or parameters; NumericalError if the solver breaks down */

@@ -54,9 +54,9 @@ SimplexMeshReconstruction<PointInT>::fit()
     finite->push_back(i);
     points.push_back({p.x, p.y, p.z});
   }
-  if (points.size() < 4) {
-    PCL_ERROR("[pcl::%s::reconstruct] Only %zu finite input points; at least 4 are needed.\n", getClassName().c_str(),
-              points.size());
+  if (points.size() < pcl_simplex::kMinFitPoints) {
+    PCL_ERROR("[pcl::%s::reconstruct] Only %zu finite input points; at least %zu are needed.\n", getClassName().c_str(),
+              points.size(), pcl_simplex::kMinFitPoints);
     return false;
   }
   try {

@@ -1,0 +1,80 @@
+#include "support/fixtures.h"
+
+#include <pcl_simplex/core/bvh_intersection_finder.h>
+#include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/plane_start.h>
+#include <pcl_simplex/core/reconstruction.h>
+#include <pcl_simplex/core/triangulation.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace pcl_simplex;
+
+TEST(PlaneStart, PrincipalExtentOfARotatedRectangle)
+{
+  // A 4 x 1 grid rotated about z: the axes follow it, the extents are its sides.
+  const double a = 0.6;
+  std::vector<Vec3> pts;
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 10; ++j) {
+      const double x = 0.1 * i - 2.0, y = 0.1 * j - 0.5;
+      pts.push_back({std::cos(a) * x - std::sin(a) * y + 3.0, std::sin(a) * x + std::cos(a) * y, 1.0});
+    }
+  const PrincipalExtent pe = principalExtent(pts);
+  EXPECT_NEAR(pe.extent[0], 4.0, 1e-9);
+  EXPECT_NEAR(pe.extent[1], 1.0, 1e-9);
+  EXPECT_NEAR(pe.extent[2], 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(dot(pe.axis[0], Vec3{std::cos(a), std::sin(a), 0.0})), 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(pe.axis[2].z), 1.0, 1e-9);
+  std::vector<Vec3> line;
+  for (int i = 0; i < 50; ++i)
+    line.push_back({0.1 * i, 0.2 * i, -0.3 * i});
+  EXPECT_THROW(planeOverPoints(line, 100), InvalidInputError);
+}
+
+TEST(PlaneStart, AFlatCloudGivesAFlatOpenPatchWithoutCrossings)
+{
+  // A flat 50 x 50 grid (the degenerate input of the tools): the fit starts from a plane (the data
+  // encloses no volume), stays open and flat, covers the grid and does not cross itself.
+  std::vector<Vec3> grid;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j)
+      grid.push_back({0.02 * i, 0.02 * j, 0.0});
+  ReconstructionParams p;
+  p.max_vertices = 2000;
+  const ReconstructionResult r = reconstructSurface(grid, p);
+  EXPECT_EQ(r.start, InitialShape::Plane);
+  EXPECT_VALID(r.mesh);
+  EXPECT_FALSE(r.mesh.isClosed());
+  EXPECT_EQ(r.untangled.final_triangles, 0u);
+  double worst = 0.0;
+  for (VertexId v : r.mesh.vertices())
+    worst = std::max(worst, std::abs(r.mesh.position(v).z));
+  EXPECT_LT(worst, 1e-6) << "off the plane";
+  const TriangleMesh t = toTriangleMesh(r.mesh);
+  const auto crossing = BvhIntersectionFinder().intersectingTriangles(t);
+  EXPECT_EQ(std::count(crossing.begin(), crossing.end(), 1), 0);
+  // Covers the grid: every grid point within a spacing of the patch's vertices or face points.
+  std::size_t far = 0;
+  for (const Vec3& g : grid) {
+    double best = 1e300;
+    for (const Vec3& q : t.points)
+      best = std::min(best, squaredNorm(q - g));
+    far += std::sqrt(best) > 0.03;
+  }
+  EXPECT_LT(far, grid.size() / 100);
+}
+
+TEST(PlaneStart, TooFewOrCollinearPointsAreRefused)
+{
+  std::vector<Vec3> few;
+  for (int i = 0; i < 5; ++i)
+    few.push_back({double(i), double(i * i), 0.5 * i});
+  EXPECT_THROW(reconstructSurface(few, ReconstructionParams{}), InvalidInputError);
+  std::vector<Vec3> line;
+  for (int i = 0; i < 100; ++i)
+    line.push_back({0.1 * i, 0.0, 0.0});
+  EXPECT_THROW(reconstructSurface(line, ReconstructionParams{}), InvalidInputError);
+}
