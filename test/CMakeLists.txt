@@ -17,6 +17,7 @@ add_executable(test_core
   core/test_point_triangle.cpp
   core/test_bvh.cpp
   core/test_self_intersection.cpp
+  core/test_image_force.cpp
 )
 target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
 target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -25,6 +25,8 @@ add_library(pcl_simplex_core
   bvh_intersection_finder.cpp
   topology_operators.cpp
   adaptation.cpp
+  volume_image.cpp
+  iso_points.cpp
 )
 add_library(pcl_simplex::core ALIAS pcl_simplex_core)
 set_target_properties(pcl_simplex_core PROPERTIES EXPORT_NAME core)
