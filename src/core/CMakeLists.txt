@@ -26,7 +26,9 @@ add_library(pcl_simplex_core
   topology_operators.cpp
   adaptation.cpp
   volume_image.cpp
+  image_force.cpp
   iso_points.cpp
+  surface_distance_map.cpp
 )
 add_library(pcl_simplex::core ALIAS pcl_simplex_core)
 set_target_properties(pcl_simplex_core PROPERTIES EXPORT_NAME core)
