@@ -29,6 +29,8 @@ add_library(pcl_simplex_core
   image_force.cpp
   iso_points.cpp
   surface_distance_map.cpp
+  volume_reconstruction.cpp
+  image_cut.cpp
 )
 add_library(pcl_simplex::core ALIAS pcl_simplex_core)
 set_target_properties(pcl_simplex_core PROPERTIES EXPORT_NAME core)

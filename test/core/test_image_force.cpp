@@ -1,12 +1,16 @@
 // The image external force (image_force.h), the volume image it reads (volume_image.h), the
-// iso-surface points (iso_points.h) and their distance map (surface_distance_map.h), on analytic
+// iso-surface points (iso_points.h) and the fit of a volume (volume_reconstruction.h), on analytic
 // volumes: sampled distance fields of a sphere and a torus, and smoothed steps across them, on
 // anisotropic grids with a non-zero origin. Every expected value comes from the analytic surface.
+#include <pcl_simplex/core/builders.h>
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/image_cut.h>
 #include <pcl_simplex/core/image_force.h>
 #include <pcl_simplex/core/iso_points.h>
 #include <pcl_simplex/core/surface_distance_map.h>
+#include <pcl_simplex/core/triangulation.h>
 #include <pcl_simplex/core/volume_image.h>
+#include <pcl_simplex/core/volume_reconstruction.h>
 
 #include <gtest/gtest.h>
 
@@ -592,4 +596,160 @@ TEST(ImageForce, GradientEdgeBelowTheThresholdIsIgnored)
   const GradientEdgeQuery strong(image, 0.5 * peak);
   ASSERT_TRUE(strong.target(q + 1.0 * n, n, 4.0, t));
   EXPECT_LE(std::abs(s.sdf(t)), 0.05 * kVoxel);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The whole fit on a volume
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+ReconstructionParams
+smallFit()
+{
+  ReconstructionParams p;
+  p.approach.initial_vertices = 320;
+  p.max_vertices = 1280;
+  p.refinement.threshold = 0.0; // uniform levels only: 320 -> 1280
+  p.threads = 1; // ctest runs the suites side by side
+  return p;
+}
+
+/** Largest |sdf| over the vertices of the fitted mesh, in voxels. */
+double
+worstVertex(const SimplexMesh& mesh, const Shape& s)
+{
+  double worst = 0.0;
+  for (VertexId v : mesh.vertices())
+    worst = std::max(worst, std::abs(s.sdf(mesh.position(v))) / kVoxel);
+  return worst;
+}
+
+} // namespace
+
+TEST(VolumeReconstruction, FitsTheIsoSurfaceOfASphere)
+{
+  const Shape s = sphere(14.0);
+  const VolumeImage image = sampled(s.centre, s.half_extent, s.sdf);
+  VolumeFitParams force;
+  force.iso = 0.0;
+  force.line.polarity = Polarity::DarkerInside; // a distance field: negative inside
+  const VolumeReconstructionResult r = reconstructFromVolume(image, force, smallFit());
+  EXPECT_GT(r.iso_points, 1000u);
+  EXPECT_EQ(r.points, r.iso_points);
+  EXPECT_EQ(r.fit.mesh.numVertices(), 1280u);
+  EXPECT_LT(worstVertex(r.fit.mesh, s), 0.1);
+  EXPECT_EQ(r.fit.num_omitted_faces, 0u); // the surface is inside the image: nothing opened
+  const TriangleMeshTopology topo = checkTriangleMesh(toTriangleMesh(r.fit.mesh, TriangulationMode::FaceFan, nullptr,
+                                                                     r.fit.omittedFaces()));
+  EXPECT_TRUE(topo.watertight);
+}
+
+TEST(VolumeReconstruction, FitsTheEdgesOfASmoothedTorusFromASphere)
+{
+  // Genus 1 from a sphere: the membranes over the hole (two disks of radius Rt - a = 10, 7 % of the
+  // area of mesh) have no data near them and are left open; the rest lies on the torus.
+  const Shape s = torus(20.0, 10.0);
+  const VolumeImage image = sampled(s.centre, s.half_extent, smoothedStep(s, 0.9));
+  VolumeFitParams force;
+  force.iso = 500.0; // the blurred step's middle: the surface
+  force.mode = ImageForceMode::Edge;
+  force.point_stride = 2;
+  const ReconstructionParams params = smallFit();
+  const VolumeReconstructionResult r = reconstructFromVolume(image, force, params);
+  EXPECT_EQ(r.points, (r.iso_points + 1) / 2);
+  EXPECT_GT(r.min_gradient, 0.0);
+  const auto omitted = r.fit.omittedFaces();
+  ASSERT_TRUE(static_cast<bool>(omitted));
+  std::vector<double> error;
+  for (FaceId f : r.fit.mesh.faces())
+    if (!omitted[f])
+      error.push_back(std::abs(s.sdf(facePoint(r.fit.mesh, f))) / kVoxel);
+  EXPECT_GT(error.size(), 85 * r.fit.mesh.numSurfaceFaces() / 100);
+  std::sort(error.begin(), error.end());
+  EXPECT_LT(error[error.size() / 2], 0.25); // on the surface
+  // Every kept face has an iso point within open_missing point spacings (the opening rule).
+  EXPECT_LT(error.back(), (params.cleanup.open_missing * r.fit.point_spacing) / kVoxel + 0.05);
+  EXPECT_EQ(r.fit.untangled.final_triangles, 0u);
+}
+
+TEST(VolumeReconstruction, ABallCutByTheImageBorderIsOpenOnlyAtTheCut)
+{
+  // A ball of radius 14, brighter inside, whose image ends 6 mm above its centre: the iso-surface is
+  // a sphere cut by the border plane. The model spans the cut with a membrane that is left out; the
+  // rest is closed: one piece with one boundary loop, every kept face on the sphere.
+  const double R = 14.0;
+  Shape s = sphere(R);
+  s.centre = kCentre + Vec3{0.0, 0.0, 0.5 * (6.0 - (R + 9.0))}; // the box's top is at kCentre.z + 6
+  s.half_extent = {R + 9.0, R + 9.0, 0.5 * (6.0 + R + 9.0)};
+  const VolumeImage image = sampled(s.centre, s.half_extent, [&](const Vec3& p) { return -sphere(R).sdf(p); });
+  ASSERT_LT(image.bounds().max.z, kCentre.z + 6.0 + kSpacing.z);
+  VolumeFitParams volume; // BrighterInside
+  ReconstructionParams params = smallFit();
+  params.cleanup.open_missing = 0.0; // closed, except where the image cuts the ball
+  const VolumeReconstructionResult r = reconstructFromVolume(image, volume, params);
+  EXPECT_GT(r.cut_faces, 0u);
+  const TriangleMesh mesh = toTriangleMesh(r.fit.mesh, TriangulationMode::FaceFan, nullptr, r.fit.omittedFaces());
+  const TriangleMeshTopology topo = checkTriangleMesh(mesh);
+  EXPECT_EQ(topo.components, 1u);
+  EXPECT_EQ(topo.boundary_loops, 1u);
+  EXPECT_EQ(topo.non_manifold_edges, 0u);
+  const auto omitted = r.fit.omittedFaces();
+  double worst = 0.0;
+  for (FaceId f : r.fit.mesh.faces())
+    if (!omitted[f]) {
+      const Vec3 p = facePoint(r.fit.mesh, f);
+      worst = std::max(worst, std::abs(sphere(R).sdf(p)));
+      EXPECT_LT(p.z, image.bounds().max.z + volume.open_cuts * kSpacing.y); // nothing beyond the rim
+    }
+  // On the sphere within the membrane's reach of the rim (1.5 voxels of the largest spacing).
+  EXPECT_LT(worst, volume.open_cuts * kSpacing.y);
+}
+
+TEST(ImageCut, FragmentsSmallerThanTheFractionAreOmitted)
+{
+  // On a sphere, a flagged band between z = 0.5 R and 0.7 R cuts off the cap above it (15 % of the area).
+  const SimplexMesh m = geodesicSphere(8, 1.0, Vec3{0, 0, 0});
+  std::vector<std::uint8_t> band(m.faceCapacity(), 0);
+  std::size_t cap = 0;
+  for (FaceId f : m.faces()) {
+    const double z = facePoint(m, f).z;
+    band[f.idx()] = z > 0.5 && z < 0.7;
+    cap += z >= 0.7 ? 1 : 0;
+  }
+  std::vector<std::uint8_t> omitted = band;
+  EXPECT_EQ(omitFragments(m, omitted, 0.10), 0u);
+  EXPECT_EQ(omitted, band);
+  EXPECT_EQ(omitFragments(m, omitted, 0.25), cap);
+  for (FaceId f : m.faces())
+    EXPECT_EQ(omitted[f.idx()] != 0, facePoint(m, f).z > 0.5);
+  std::vector<std::uint8_t> wrong(3, 0);
+  EXPECT_THROW(omitFragments(m, wrong, 0.1), InvalidInputError);
+  EXPECT_THROW(omitFragments(m, omitted, 1.5), InvalidInputError);
+}
+
+TEST(VolumeReconstruction, ClearErrors)
+{
+  const Shape s = sphere(14.0);
+  const VolumeImage image = sampled(s.centre, s.half_extent, s.sdf);
+  VolumeFitParams force;
+  force.iso = 1e6; // above every value
+  try {
+    reconstructFromVolume(image, force, smallFit());
+    FAIL() << "no error for an iso-value outside the image's values";
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("image values"), std::string::npos) << e.what();
+  }
+  force.iso = 0.0;
+  force.point_stride = 0;
+  EXPECT_THROW(reconstructFromVolume(image, force, smallFit()), InvalidInputError);
+  force.point_stride = 1;
+  force.min_gradient = -2.0;
+  EXPECT_THROW(reconstructFromVolume(image, force, smallFit()), InvalidInputError);
+  force.min_gradient = 0.0;
+  const IsoCrossingQuery other(image, 0.0);
+  ReconstructionInputs inputs;
+  inputs.normal_line = &other;
+  EXPECT_THROW(reconstructFromVolume(image, force, smallFit(), inputs), InvalidInputError);
+  EXPECT_THROW(reconstructFromVolume(VolumeImage(), force, smallFit()), InvalidInputError);
 }
