@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <string>
 #include <type_traits>
@@ -158,7 +159,7 @@ flag(const char* name, const char* meaning, bool Settings::*member)
 
 // The options, with the meaning of each (defaults are printed from a default Settings).
 const std::vector<Option> kOptions = {
-  real("-iso", "V", "iso-value of the surface (required): its voxel-edge crossings are the data points",
+  real("-iso", "V", "iso-value of the surface: its voxel-edge crossings are the data points",
        [](Settings& s) -> double& { return s.volume.iso; }),
   flag("-edge", "attract to the nearest maximum of the gradient magnitude along the normal instead of the iso crossing",
        &Settings::edge),
@@ -362,6 +363,7 @@ main(int argc, char** argv)
   print_info("the %s at %g (up to %d vertices)\n", s.edge ? "edges near the iso-surface" : "iso-surface", s.volume.iso,
              s.fit.max_vertices);
   pcl_simplex::VolumeReconstructionResult r;
+  const std::clock_t cpu_start = std::clock();
   try {
     r = pcl_simplex::reconstructFromVolume(image, s.volume, s.fit, inputs);
   } catch (const std::exception& e) {
@@ -371,6 +373,7 @@ main(int argc, char** argv)
     return kExitFitFailed;
   }
   const double fit_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double fit_cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (drew)
     std::fprintf(stderr, "\n");
   pcl::PolygonMesh mesh;
@@ -411,6 +414,6 @@ main(int argc, char** argv)
     print_info("  %zu faces left out in pieces of fewer than %g of the faces (-min_piece 0 keeps them)\n",
                r.fragment_faces, s.volume.min_piece);
   const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total_ms);
+  print_info("  fit %.0f ms (processor time of all threads %.0f ms), total %.0f ms\n", fit_ms, fit_cpu_ms, total_ms);
   return kExitOk;
 }
