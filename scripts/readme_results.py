@@ -1,13 +1,18 @@
 #!/usr/bin/env python3
-"""Rewrite the README's results section from the benchmark outputs (nothing typed by hand).
+"""Rewrite the README's results sections from the benchmark outputs (nothing typed by hand).
 
 Inputs (run the scripts first): out/bench/bunny.md (bench_bunny.sh), bench/results/bunny_compare.md
 (bench_compare.sh), out/bench/adaptivity.md, figure2_cube.md, figure4.md (bench_adaptivity.sh),
 out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh).
 The section sits between the markers <!-- results:begin --> and <!-- results:end -->.
+
+The volumes section (between <!-- volumes:begin --> and <!-- volumes:end -->) comes from
+bench/results/volume.md (bench_volume.sh) and the options printed by build/bin/pcl_simplex_volume -h.
+`python3 scripts/readme_results.py volumes` rewrites that section alone.
 """
 import os
 import re
+import subprocess
 import sys
 
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -27,7 +32,8 @@ def compare_table():
     return "\n".join(line for line in lines if line.startswith("|"))
 
 
-section = f"""<!-- results:begin -->
+def results_section():
+    return f"""<!-- results:begin -->
 All figures below are written by the repository's scripts on this project's machine (2 cores,
 24 GiB, Debian 12); wall times are medians of 3 runs unless a table says one run, and vary by about
 ±20 % between runs on this shared machine. `python3 scripts/readme_results.py` rebuilds this section.
@@ -104,11 +110,77 @@ Google Benchmark medians of 3):
 {table("out/bench/throughput.md")}
 <!-- results:end -->"""
 
+
+def volume_options():
+    """The options table of pcl_simplex_volume, from its -h."""
+    tool = os.path.join(root, "build/bin/pcl_simplex_volume")
+    if not os.access(tool, os.X_OK):
+        sys.exit("build/bin/pcl_simplex_volume not found: build first (scripts/build.sh)")
+    run = subprocess.run([tool, "-h"], capture_output=True, text=True)
+    rows = ["| option | default | meaning |", "|---|---|---|"]
+    for line in (run.stdout + run.stderr).splitlines():
+        m = re.match(r"^ {4}(-\w+(?: \w+)?)\s*: (.*?)(?: \(default: (.*)\))?$", line)
+        if m and m.group(1) != "-h":
+            rows.append("| `%s` | %s | %s |" % (m.group(1), m.group(3) or "required", m.group(2)))
+    return "\n".join(rows)
+
+
+def volumes_section():
+    results = open(os.path.join(root, "bench/results/volume.md")).read().strip()
+    return f"""<!-- volumes:begin -->
+### Volumes: CT and MR images (`scripts/bench_volume.sh`)
+
+The paper's Figure 5: the CT head's bone at 1150 from a 2,000-vertex sphere, adapted and refined, and
+the same tool on the skin at 500 and on the MR head. The image is read with VTK (NRRD with detached
+slices, MetaImage, VTK XML image data), its iso-surface is sampled at the voxel-edge crossings (the
+fit's points), and the external force searches the image along every vertex's normal: the nearest
+iso crossing (or, with `-edge`, the nearest maximum of the gradient magnitude), sub-voxel by a
+bounded march and regula falsi, O(1) per vertex; the first surface met in each direction ends the
+search, and the distance map of the iso points bounds it and stands in where the line finds nothing.
+Faces spanning a cut of the object by the image border are left out. Reference: VTK's
+`vtkFlyingEdges3D` at the same iso-value (`pcl_simplex_flying_edges`), measured with
+`pcl_simplex_evaluate` (point-to-triangle distances, 200k samples per side, in mm).
+
+    build/bin/pcl_simplex_volume ../shared/data/ct_headsq_quarter/quarter.nhdr skull.ply -iso 1150 -vertices 2000 -max_vertices 6000
+    build/bin/pcl_simplex_flying_edges ../shared/data/ct_headsq_quarter/quarter.nhdr skull_fe.ply -iso 1150
+    build/bin/pcl_simplex_evaluate skull.ply skull_fe.ply
+
+In the library: `pcl_simplex::reconstructFromVolume(pcl_simplex::volume::readVolume(path), volume,
+pcl_simplex::volumeReconstructionDefaults())` (`core/volume_reconstruction.h`, `volume/volume_reader.h`),
+with `volume.iso` the iso-value.
+
+`pcl_simplex_volume input.{{nhdr,nrrd,mhd,mha,vti}} output.{{ply,vtk,obj}} -iso V [-edge] [options]`
+(exit codes: 0 ok, 1 bad arguments or unreadable input or output, 2 the fit failed):
+
+{volume_options()}
+
+{results}
+
+"output vertices" counts the written triangle mesh (the simplex vertices plus one point per kept
+face); "mean distance to flying edges" is the model-to-surface mean, the other direction sees the
+inner surfaces (inner skull, sinuses, vertebrae) that a model grown from outside does not enter. The
+edge row is measured against the iso-surface, which the gradient maximum does not follow exactly.
+
+![CT bone at 1150: pcl_simplex and flying edges](bench/results/volume_bone.png)
+
+![CT skin at 500: pcl_simplex and flying edges](bench/results/volume_skin.png)
+
+![MR head at 15: pcl_simplex and flying edges](bench/results/volume_mr.png)
+<!-- volumes:end -->"""
+
+
+def rewrite(readme, begin, end, text):
+    if begin not in readme:
+        sys.exit("README.md has no %s marker" % begin)
+    return re.sub(re.escape(begin) + ".*" + re.escape(end), lambda _: text, readme, flags=re.S)
+
+
 path = os.path.join(root, "README.md")
 readme = open(path).read()
-if "<!-- results:begin -->" not in readme:
-    sys.exit("README.md has no <!-- results:begin --> marker")
-readme = re.sub(r"<!-- results:begin -->.*<!-- results:end -->", lambda _: section, readme, flags=re.S)
+only_volumes = sys.argv[1:] == ["volumes"]
+if not only_volumes:
+    readme = rewrite(readme, "<!-- results:begin -->", "<!-- results:end -->", results_section())
+readme = rewrite(readme, "<!-- volumes:begin -->", "<!-- volumes:end -->", volumes_section())
 open(path + ".tmp", "w").write(readme)
 os.replace(path + ".tmp", path)
-print("README.md results section rewritten")
+print("README.md %s rewritten" % ("volumes section" if only_volumes else "results and volumes sections"))
