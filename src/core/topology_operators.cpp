@@ -62,8 +62,10 @@ insertEdge(SimplexMesh& mesh, DartId a, DartId b, const Vec3& pa, const Vec3& pb
   const FaceId f = mesh.faceOf(a);
   const FaceId ga = mesh.faceOf(ta), gb = mesh.faceOf(tb);
 
-  const VertexId x = mesh.addVertex(pa);
-  const VertexId y = mesh.addVertex(pb);
+  // Copies first: pa and pb may be the mesh's own positions, which the first addVertex() can move.
+  const Vec3 position_a = pa, position_b = pb;
+  const VertexId x = mesh.addVertex(position_a);
+  const VertexId y = mesh.addVertex(position_b);
   // x: (a1, y, a0), y: (b1, x, b0), CCW seen from outside.
   const DartId x0 = SimplexMesh::dart(x, 0), x1 = SimplexMesh::dart(x, 1), x2 = SimplexMesh::dart(x, 2);
   const DartId y0 = SimplexMesh::dart(y, 0), y1 = SimplexMesh::dart(y, 1), y2 = SimplexMesh::dart(y, 2);
