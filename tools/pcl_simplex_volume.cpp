@@ -377,7 +377,7 @@ main(int argc, char** argv)
   if (drew)
     std::fprintf(stderr, "\n");
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(r.fit.mesh, s.polygons, mesh, r.fit.omittedFaces());
+  pcl_simplex::toPolygonMesh(r.fit.mesh, s.polygons, mesh);
   if (mesh.polygons.empty()) {
     print_error("The fit left no face (every face is away from the iso-surface)\n");
     return kExitFitFailed;
@@ -403,15 +403,15 @@ main(int argc, char** argv)
                r.fit.untangled.passes, r.fit.untangled.final_triangles);
   if (r.fit.removed_outliers > 0)
     print_info("  %zu isolated iso points ignored (-outliers %g)\n", r.fit.removed_outliers, s.fit.data.outlier_factor);
-  const std::size_t away = r.fit.num_omitted_faces - r.cut_faces - r.fragment_faces;
-  if (away > 0)
-    print_info("  %zu faces left out: no iso point within %g x the point spacing %g (-open_missing 0 keeps it closed)\n",
-               away, s.fit.cleanup.open_missing, r.fit.point_spacing);
+  if (r.fit.end_contours > 0)
+    print_info("  %zu holes opened (%zu faces): no iso point within %g x the point spacing %g (-open_missing 0), "
+               "or across the cuts of the object by the image border\n",
+               r.fit.end_contours, r.fit.opened_faces, s.fit.cleanup.open_missing, r.fit.point_spacing);
   if (r.cut_faces > 0)
-    print_info("  %zu faces left out across the cuts of the object by the image border (-open_cuts 0 keeps them)\n",
+    print_info("  %zu faces across the cuts of the object by the image border (-open_cuts 0 keeps them)\n",
                r.cut_faces);
   if (r.fragment_faces > 0)
-    print_info("  %zu faces left out in pieces of fewer than %g of the faces (-min_piece 0 keeps them)\n",
+    print_info("  %zu faces in pieces of fewer than %g of the faces (-min_piece 0 keeps them)\n",
                r.fragment_faces, s.volume.min_piece);
   const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   print_info("  fit %.0f ms (processor time of all threads %.0f ms), total %.0f ms\n", fit_ms, fit_cpu_ms, total_ms);

@@ -1,3 +1,4 @@
+#include <pcl_simplex/core/end_contours.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/image_cut.h>
 #include <pcl_simplex/core/iso_points.h>
@@ -26,35 +27,27 @@ defaultMinGradient(const VolumeImage& image, const std::vector<Vec3>& points)
   return 0.5 * *mid;
 }
 
-/** Leave out the faces across the image's cuts of the object, then the small pieces that openings
-  * cut off; the counts go to result. */
+/** Open the faces across the image's cuts of the object, and the small pieces of membrane that the
+  * openings would leave, as holes (end_contours.h); the counts go to result. */
 void
 openCuts(const VolumeImage& image, const VolumeFitParams& volume, const SurfaceDistanceMap& surface,
          VolumeReconstructionResult& result)
 {
   ReconstructionResult& fit = result.fit;
-  FaceProperty<std::uint8_t> omitted = fit.mesh.faceProperty<std::uint8_t>("f:omitted", 0);
-  std::vector<std::uint8_t> flags(fit.mesh.faceCapacity(), 0);
-  for (FaceId f : fit.mesh.faces())
-    flags[f.idx()] = omitted[f];
-  if (volume.open_cuts > 0.0) {
-    const Vec3& s = image.spacing();
-    const std::vector<std::uint8_t> across = facesAcrossImageCuts(
-      fit.mesh, image, volume.iso, volume.line.polarity, surface, volume.open_cuts * std::max({s.x, s.y, s.z}));
-    for (FaceId f : fit.mesh.faces())
-      if (across[f.idx()] && !flags[f.idx()]) {
-        flags[f.idx()] = 1;
-        ++result.cut_faces;
-      }
-  }
-  const bool opened = std::any_of(flags.begin(), flags.end(), [](std::uint8_t o) { return o != 0; });
-  if (opened && volume.min_piece > 0.0)
+  if (!(volume.open_cuts > 0.0))
+    return;
+  const Vec3& s = image.spacing();
+  std::vector<std::uint8_t> flags = facesAcrossImageCuts(fit.mesh, image, volume.iso, volume.line.polarity, surface,
+                                                         volume.open_cuts * std::max({s.x, s.y, s.z}));
+  result.cut_faces = static_cast<std::size_t>(std::count(flags.begin(), flags.end(), std::uint8_t(1)));
+  if (result.cut_faces == 0)
+    return;
+  if (volume.min_piece > 0.0)
     result.fragment_faces = omitFragments(fit.mesh, flags, volume.min_piece);
-  fit.num_omitted_faces = 0;
-  for (FaceId f : fit.mesh.faces()) {
-    omitted[f] = flags[f.idx()];
-    fit.num_omitted_faces += flags[f.idx()];
-  }
+  const ZoneOpening z = openZones(fit.mesh, flags);
+  fit.end_contours += z.holes;
+  fit.opened_faces += z.faces_removed;
+  fit.zones_kept_closed += z.kept_closed;
 }
 
 } // namespace
@@ -77,6 +70,7 @@ ReconstructionParams
 volumeReconstructionDefaults()
 {
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere; // the paper's Figure 5: a sphere around the data
   p.dynamics.constraint = ShapeConstraint::NormalContinuity;
   p.dynamics.data_attraction = 0.0;
   p.data.neighbors = 1;

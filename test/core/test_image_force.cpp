@@ -608,6 +608,7 @@ ReconstructionParams
 smallFit()
 {
   ReconstructionParams p;
+  p.approach.start = InitialShape::Sphere; // the schedule 320 -> 1280 from a sphere
   p.approach.initial_vertices = 320;
   p.max_vertices = 1280;
   p.refinement.threshold = 0.0; // uniform levels only: 320 -> 1280
@@ -639,9 +640,9 @@ TEST(VolumeReconstruction, FitsTheIsoSurfaceOfASphere)
   EXPECT_EQ(r.points, r.iso_points);
   EXPECT_EQ(r.fit.mesh.numVertices(), 1280u);
   EXPECT_LT(worstVertex(r.fit.mesh, s), 0.1);
-  EXPECT_EQ(r.fit.num_omitted_faces, 0u); // the surface is inside the image: nothing opened
-  const TriangleMeshTopology topo = checkTriangleMesh(toTriangleMesh(r.fit.mesh, TriangulationMode::FaceFan, nullptr,
-                                                                     r.fit.omittedFaces()));
+  EXPECT_EQ(r.fit.end_contours, 0u); // the surface is inside the image: nothing opened
+  EXPECT_TRUE(r.fit.mesh.isClosed());
+  const TriangleMeshTopology topo = checkTriangleMesh(toTriangleMesh(r.fit.mesh));
   EXPECT_TRUE(topo.watertight);
 }
 
@@ -659,13 +660,12 @@ TEST(VolumeReconstruction, FitsTheEdgesOfASmoothedTorusFromASphere)
   const VolumeReconstructionResult r = reconstructFromVolume(image, force, params);
   EXPECT_EQ(r.points, (r.iso_points + 1) / 2);
   EXPECT_GT(r.min_gradient, 0.0);
-  const auto omitted = r.fit.omittedFaces();
-  ASSERT_TRUE(static_cast<bool>(omitted));
+  ASSERT_GT(r.fit.end_contours, 0u); // the membranes over the hole are opened
   std::vector<double> error;
   for (FaceId f : r.fit.mesh.faces())
-    if (!omitted[f])
+    if (!r.fit.mesh.isBoundary(f))
       error.push_back(std::abs(s.sdf(facePoint(r.fit.mesh, f))) / kVoxel);
-  EXPECT_GT(error.size(), 85 * r.fit.mesh.numSurfaceFaces() / 100);
+  EXPECT_LT(r.fit.opened_faces, 15 * (r.fit.mesh.numSurfaceFaces() + r.fit.opened_faces) / 100); // only the membranes
   std::sort(error.begin(), error.end());
   EXPECT_LT(error[error.size() / 2], 0.25); // on the surface
   // Every kept face has an iso point within open_missing point spacings (the opening rule).
@@ -689,15 +689,14 @@ TEST(VolumeReconstruction, ABallCutByTheImageBorderIsOpenOnlyAtTheCut)
   params.cleanup.open_missing = 0.0; // closed, except where the image cuts the ball
   const VolumeReconstructionResult r = reconstructFromVolume(image, volume, params);
   EXPECT_GT(r.cut_faces, 0u);
-  const TriangleMesh mesh = toTriangleMesh(r.fit.mesh, TriangulationMode::FaceFan, nullptr, r.fit.omittedFaces());
+  const TriangleMesh mesh = toTriangleMesh(r.fit.mesh);
   const TriangleMeshTopology topo = checkTriangleMesh(mesh);
   EXPECT_EQ(topo.components, 1u);
   EXPECT_EQ(topo.boundary_loops, 1u);
   EXPECT_EQ(topo.non_manifold_edges, 0u);
-  const auto omitted = r.fit.omittedFaces();
   double worst = 0.0;
   for (FaceId f : r.fit.mesh.faces())
-    if (!omitted[f]) {
+    if (!r.fit.mesh.isBoundary(f)) {
       const Vec3 p = facePoint(r.fit.mesh, f);
       worst = std::max(worst, std::abs(sphere(R).sdf(p)));
       EXPECT_LT(p.z, image.bounds().max.z + volume.open_cuts * kSpacing.y); // nothing beyond the rim

@@ -142,7 +142,13 @@ TEST_F(VolumeTools, FitsTheMrHeadAndFlyingEdgesToo)
   // Uniform levels only: 320 -> 1280 vertices.
   const ToolRun r = volume(kMr + " " + path("head.ply") + " -iso 15 -vertices 320 -max_vertices 1280 -refine 0 -quiet");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("1280 simplex vertices"), std::string::npos) << r.output;
+  // 1280 after the levels, fewer once the holes are opened (their faces' vertices go).
+  const std::size_t at = r.output.find(" simplex vertices");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const std::size_t start = r.output.rfind(' ', at - 1) + 1;
+  const long fitted = std::stol(r.output.substr(start, at - start));
+  EXPECT_LE(fitted, 1280) << r.output;
+  EXPECT_GT(fitted, 1000) << r.output;
   EXPECT_NE(r.output.find("fit "), std::string::npos);
   std::ifstream f(path("head.ply"));
   std::string magic;

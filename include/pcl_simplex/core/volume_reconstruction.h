@@ -56,7 +56,7 @@ struct VolumeFitParams
 /** \brief Result of reconstructFromVolume(). */
 struct VolumeReconstructionResult
 {
-  ReconstructionResult fit;   ///< the mesh and the fit's report (num_omitted_faces includes the border's)
+  ReconstructionResult fit;   ///< the mesh and the fit's report (its holes include the image cuts')
   std::size_t iso_points = 0; ///< voxel-edge crossings of the iso-value
   std::size_t points = 0;     ///< those given to the fit (after point_stride)
   std::size_t cut_faces = 0;  ///< faces left out across a cut of the object by the image border
