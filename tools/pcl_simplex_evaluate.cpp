@@ -43,8 +43,8 @@ struct Settings
 OptionTable
 makeOptions(Settings& s)
 {
-  OptionTable t("reconstruction.{ply,vtk,obj,stl} reference.{ply,vtk,obj,stl}  |  mesh.{ply,vtk,obj,stl} "
-                "-cloud points.{pcd,ply}",
+  OptionTable t("reconstruction.{ply,vtk,obj,stl,off,g} reference.{ply,vtk,obj,stl,off,g}  |  "
+                "mesh.{ply,vtk,obj,stl,off,g} -cloud points.{pcd,ply}",
                 "Accuracy, completeness, Chamfer-L1, Hausdorff, HD95, normal consistency, F-scores and the\n"
                 "  topology of a reconstruction; or the distance from a point cloud to a mesh.");
   t.integer("-samples", s.samples, Range::closed(1, 1e10), "N", "surface samples per mesh")
@@ -61,6 +61,7 @@ makeOptions(Settings& s)
     .flag("-no_topology", s.no_topology, "skip the topology of the reconstruction")
     .flag("-no_weld", s.no_weld, "keep vertices with identical coordinates apart (else they are merged)")
     .positionals(1, 2)
+    .note("Meshes: PLY (also with a 'tristrips' element), OBJ, VTK, STL, ASCII OFF, BYU (.g, .byu).")
     .note("All distances are point-to-triangle and divided by the reference's bounding-box diagonal;\n"
           "  F-scores at 0.5 % and 1 % of it. Exit codes: 0 evaluated; 1 bad arguments or unreadable files.");
   return t;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -91,6 +92,113 @@ TEST(MeshLoading, PlyObjVtkWithFanTriangulation)
   }
 }
 
+namespace {
+
+// Two strips over the 2 x 3 grid of points (x, y) = (i, j): a 4-triangle strip of the bottom row
+// of quads, a restart, and one triangle; plus one repeated index (a degenerate turn) to drop.
+const char* kStripPlyAscii = "ply\nformat ascii 1.0\ncomment strips\nelement vertex 6\nproperty float x\n"
+                             "property float y\nproperty float z\nelement tristrips 1\n"
+                             "property list int int vertex_indices\nend_header\n"
+                             "0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 0\n"
+                             "10 0 3 1 4 4 2 -1 2 4 5\n";
+
+std::string
+binaryStripPly(bool big_endian)
+{
+  // The same vertices as doubles (plus an unused uchar property), the strip as uchar count + ints.
+  std::string s = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\nelement vertex 6\nproperty double x\nproperty double y\nproperty double z\n"
+                  "property uchar quality\nelement tristrips 1\nproperty list uchar int vertex_indices\nend_header\n";
+  auto put = [&](const void* p, std::size_t n) {
+    std::string bytes(static_cast<const char*>(p), n);
+    if (big_endian)
+      std::reverse(bytes.begin(), bytes.end());
+    s += bytes;
+  };
+  const double xy[6][2] = {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {2, 1}};
+  for (const auto& v : xy) {
+    const double c[3] = {v[0], v[1], 0.0};
+    for (double d : c)
+      put(&d, sizeof(d));
+    const unsigned char q = 7;
+    put(&q, 1);
+  }
+  const int idx[10] = {0, 3, 1, 4, 4, 2, -1, 2, 4, 5};
+  const unsigned char n = 10;
+  put(&n, 1);
+  for (int i : idx)
+    put(&i, sizeof(i));
+  return s;
+}
+
+void
+expectStripGrid(const TriangleMesh& m)
+{
+  ASSERT_EQ(m.points.size(), 6u);
+  // k = 0..3 of the strip 0 3 1 4 4 2 give (0,3,1), (1,3,4) [odd k: flipped], (1,4,4) and (4,4,2)
+  // [repeated index: dropped]; after the restart, (2,4,5).
+  ASSERT_EQ(m.triangles.size(), 3u);
+  EXPECT_NEAR(surfaceArea(m), 1.5, 1e-12);
+  // One orientation: every triangle has its normal along -z here (0, 3, 1 is clockwise seen from +z).
+  for (const auto& t : m.triangles) {
+    const Vec3 a = m.points[t[0]], b = m.points[t[1]], c = m.points[t[2]];
+    const double nz = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    EXPECT_LT(nz, 0.0) << t[0] << " " << t[1] << " " << t[2];
+  }
+}
+
+} // namespace
+
+TEST(MeshLoading, PlyTriangleStrips)
+{
+  const std::string ascii = tempPath("strips_ascii.ply"), little = tempPath("strips_le.ply"),
+                    big = tempPath("strips_be.ply");
+  writeFile(ascii, kStripPlyAscii);
+  writeFile(little, binaryStripPly(false));
+  writeFile(big, binaryStripPly(true));
+  for (const auto& path : {ascii, little, big}) {
+    SCOPED_TRACE(path);
+    TriangleMesh m;
+    std::string error;
+    ASSERT_TRUE(loadMesh(path, m, &error)) << error;
+    expectStripGrid(m);
+  }
+  // An index past the vertices and a truncated strip are refused, with the reason.
+  const std::string bad = tempPath("strips_bad.ply"), shortened = tempPath("strips_short.ply");
+  std::string text = kStripPlyAscii;
+  writeFile(bad, text.replace(text.find("2 4 5"), 5, "2 4 9"));
+  std::string bin = binaryStripPly(false);
+  writeFile(shortened, bin.substr(0, bin.size() - 6));
+  TriangleMesh m;
+  std::string error;
+  EXPECT_FALSE(loadMesh(bad, m, &error));
+  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
+  EXPECT_FALSE(loadMesh(shortened, m, &error));
+  EXPECT_NE(error.find("truncated"), std::string::npos) << error;
+  for (const auto& p : {ascii, little, big, bad, shortened})
+    std::remove(p.c_str());
+}
+
+TEST(MeshLoading, ByuPolygons)
+{
+  // Movie.BYU: one part, the unit square as a quad (1-based, last index negated) and a triangle.
+  const std::string path = tempPath("square.g");
+  writeFile(path, "  1  5  2  7\n  1  2\n 0 0 0 1 0 0\n 1 1 0 0 1 0\n 0.5 1.5 0\n 1 2 3 -4 4 3 -5\n");
+  TriangleMesh m;
+  std::string error;
+  ASSERT_TRUE(loadMesh(path, m, &error)) << error;
+  EXPECT_EQ(m.points.size(), 5u);
+  ASSERT_EQ(m.triangles.size(), 3u);
+  EXPECT_NEAR(surfaceArea(m), 1.25, 1e-12);
+  writeFile(path, "  1  5  2  7\n  1  2\n 0 0 0 1 0 0\n 1 1 0 0 1 0\n 0.5 1.5 0\n 1 2 3 -4 4 3\n");
+  EXPECT_FALSE(loadMesh(path, m, &error));
+  EXPECT_NE(error.find("truncated"), std::string::npos) << error;
+  writeFile(path, "  1  5  2  7\n  1  2\n 0 0 0 1 0 0\n 1 1 0 0 1 0\n 0.5 1.5 0\n 1 2 3 -4 4 3 -6\n");
+  EXPECT_FALSE(loadMesh(path, m, &error));
+  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
+  std::remove(path.c_str());
+}
+
 TEST(MeshLoading, ErrorsAreReported)
 {
   TriangleMesh m;
@@ -167,6 +275,31 @@ TEST(SharedData, TopologyReferencesLoadFromOff)
     EXPECT_EQ(topo.boundary_edges, 0u) << path;
     EXPECT_EQ(topo.genus, genus) << path;
   }
+}
+
+TEST(SharedData, IgeaStripsAndFranByuLoad)
+{
+  // igea.ply: one tristrips list that decodes to 268,686 non-degenerate triangles, closed
+  // (shared/data/README.md); fran.g: VTK's triangulation of fran_cut, 26,460 vertices, 52,260
+  // triangles (its header), an open single-view surface.
+  const std::string igea = sharedData("igea/igea.ply"), fran = sharedData("cyberware_fran/fran.g");
+  if (!exists(igea) || !exists(fran))
+    GTEST_SKIP() << "shared data not found under " << PCL_SIMPLEX_SHARED_DATA_DIR;
+  TriangleMesh m;
+  std::string error;
+  ASSERT_TRUE(loadMesh(igea, m, &error)) << error;
+  EXPECT_EQ(m.points.size(), 134345u);
+  EXPECT_EQ(m.triangles.size(), 268686u);
+  const auto igea_topology = pcl_simplex::checkTriangleMesh(m);
+  EXPECT_EQ(igea_topology.boundary_edges, 0u);
+  EXPECT_EQ(igea_topology.non_manifold_edges, 0u);
+  EXPECT_EQ(igea_topology.inconsistent_edges, 0u); // the alternating flip keeps one orientation
+  ASSERT_TRUE(loadMesh(fran, m, &error)) << error;
+  EXPECT_EQ(m.points.size(), 26460u);
+  EXPECT_EQ(m.triangles.size(), 52260u);
+  const auto fran_topology = pcl_simplex::checkTriangleMesh(m);
+  EXPECT_GT(fran_topology.boundary_edges, 0u);
+  EXPECT_EQ(fran_topology.non_manifold_edges, 0u);
 }
 
 TEST(SharedData, BunnyDecimationIsCloseToTheFullBunny)

@@ -41,7 +41,11 @@ fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh,
 
 /** \brief Load a .ply (PCL's PLY reader, VTK as fallback), .obj (PCL's reader, which keeps a
  * "nan" coordinate so that it is refused), .off (ASCII Object File Format, read here: neither PCL
- * nor VTK reads it), .vtk or .stl (VTK readers) mesh; non-finite vertices are refused.
+ * nor VTK reads it), .vtk or .stl (VTK readers), .g or .byu (ASCII Movie.BYU, read here, e.g.
+ * VTK's fran.g) mesh; non-finite vertices are refused. A .ply whose header declares a
+ * "tristrips" element (ASCII or binary, e.g. the shared igea.ply), which PCL's and VTK's readers
+ * ignore, is read here: strips restart at a negative index, every other triangle of a strip is
+ * flipped to keep one orientation, triangles with a repeated index are dropped.
  * \param[in] weld merge vertices with identical coordinates (needed for unwelded formats such as
  * STL; changes nothing on a clean indexed mesh)
  * \return false (with error) when the file cannot be read or holds no triangle */
