@@ -98,6 +98,7 @@ struct Settings
   int depth = kDefaultDepth;
   long long samples = kDefaultSamples;
   int threads = 0;
+  int runs = 1;
   bool no_png = false;
 };
 
@@ -116,6 +117,9 @@ makeOptions(Settings& s)
     .integer("-samples", s.samples, Range::closed(1, 1e9), "N", "surface samples per mesh for the metrics")
     .integer("-threads", s.threads, Range::closed(0, 1024), "T",
              "threads for every method and the metrics, 0 = all cores")
+    .integer("-runs", s.runs, Range::closed(1, 1000), "N",
+             "run every method N times: time = median of the runs, peak MB = the largest;\n"
+             "the mesh of the last run is kept and evaluated")
 #ifdef PCL_SIMPLEX_HAVE_RENDER
     .flag("-no_png", s.no_png,
           "do not draw DIR/<method>.png and DIR/side_by_side.png (drawing them\n"
@@ -321,6 +325,16 @@ runMethod(const std::string& method, const Setup& s, ChildReport& report)
       simplex.setInputCloud(cloud);
       simplex.reconstruct(mesh);
       note = "xyz only, default parameters";
+      // pcl_simplex_reconstruct exits 3 when its mesh still crosses itself; here the mesh is kept
+      // and measured (the self-intersecting pairs of the table), and the note says so.
+      const pcl_simplex::UntangleReport& u = simplex.getResult().untangled;
+      if (u.initial_triangles > 0) {
+        char buf[200];
+        std::snprintf(buf, sizeof(buf), "; %zu self-intersecting triangles, %zu after %d untangle passes%s",
+                      u.initial_triangles, u.final_triangles, u.passes,
+                      u.final_triangles > 0 ? " (crosses itself: pcl_simplex_reconstruct would exit 3)" : "");
+        note += buf;
+      }
     }
     else {
       pcl::PointCloud<pcl::PointNormal>::Ptr cloud = peerCloud(s, note);
@@ -405,6 +419,9 @@ struct Result
   std::string note;
   double seconds = 0.0;
   double peak_mb = 0.0;
+  int runs = 1;               ///< runs measured (seconds: their median, peak_mb: their largest)
+  double seconds_min = 0.0;   ///< fastest and slowest run
+  double seconds_max = 0.0;
   bool evaluated = false;
   ev::EvaluationReport report; // with reference
   ev::CloudDistance cloud;     // without reference
@@ -544,9 +561,12 @@ rowCells(const Result& r, bool with_reference)
   c.push_back(e ? std::to_string(t.boundary_edges) : "");
   c.push_back(e ? std::to_string(t.non_manifold_edges) : "");
   c.push_back(e ? std::to_string(t.components) : "");
+  c.push_back(e ? (t.genus >= 0 ? std::to_string(t.genus) : std::string("undefined")) : "");
+  c.push_back(e ? std::to_string(t.euler_characteristic) : "");
   c.push_back(e && t.self_intersections_computed ? std::to_string(t.self_intersections.pairs) : "");
   c.push_back(fmt(r.seconds, "%.2f"));
   c.push_back(fmt(r.peak_mb, "%.1f"));
+  c.push_back(std::to_string(r.runs));
   return c;
 }
 
@@ -886,12 +906,34 @@ main(int argc, char** argv)
 
   std::vector<Result> results(methods.size());
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    print_highlight("Running ");
-    print_value("%s\n", methods[i].c_str());
-    baseline_mb = std::max(baseline_mb, currentRssMb());
-    forkAndRun(methods[i], s, results[i]);
-    print_info("  %s, %.2f s, peak %.1f MB%s%s\n", results[i].status.c_str(), results[i].seconds,
-               results[i].peak_mb, results[i].note.empty() ? "" : " - ", results[i].note.c_str());
+    std::vector<double> times;
+    double peak = 0.0;
+    for (int run = 0; run < settings.runs; ++run) {
+      print_highlight("Running ");
+      print_value("%s", methods[i].c_str());
+      print_info(settings.runs > 1 ? " (run %d of %d)\n" : "\n", run + 1, settings.runs);
+      baseline_mb = std::max(baseline_mb, currentRssMb());
+      Result r;
+      forkAndRun(methods[i], s, r);
+      print_info("  %s, %.2f s, peak %.1f MB%s%s\n", r.status.c_str(), r.seconds, r.peak_mb,
+                 r.note.empty() ? "" : " - ", r.note.c_str());
+      results[i] = r; // the last run's mesh is the one on disk
+      if (!r.ok)
+        break; // a failed run is the result (its status), not repeated
+      times.push_back(r.seconds);
+      peak = std::max(peak, r.peak_mb);
+    }
+    Result& r = results[i];
+    r.runs = std::max<int>(1, static_cast<int>(times.size()));
+    r.seconds_min = r.seconds_max = r.seconds;
+    if (r.ok && !times.empty()) {
+      std::sort(times.begin(), times.end());
+      const std::size_t n = times.size();
+      r.seconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+      r.seconds_min = times.front();
+      r.seconds_max = times.back();
+      r.peak_mb = peak;
+    }
   }
 
   // Pictures: the child is forked now, before any OpenMP pool exists in this process.
@@ -937,7 +979,8 @@ main(int argc, char** argv)
     }
     r.evaluated = true;
     ev::JsonObject json;
-    json.add("method", r.method).add("seconds", r.seconds).add("peak_mb", r.peak_mb).add("note", r.note);
+    json.add("method", r.method).add("seconds", r.seconds).add("peak_mb", r.peak_mb).add("runs", r.runs);
+    json.add("seconds_min", r.seconds_min).add("seconds_max", r.seconds_max).add("note", r.note);
     if (with_reference)
       json.add("evaluation", ev::toJson(r.report));
     else
@@ -980,20 +1023,20 @@ main(int argc, char** argv)
     with_reference
       ? std::vector<std::string>{"method", "status", "vertices", "faces", "Chamfer-L1", "HD95",
                                  "normal consistency", "watertight", "boundary edges", "non-manifold edges",
-                                 "components", "self-intersecting pairs", "time s", "peak MB"}
+                                 "components", "genus", "Euler characteristic", "self-intersecting pairs", "time s", "peak MB", "runs"}
       : std::vector<std::string>{"method", "status", "vertices", "faces", "input-to-mesh mean",
                                  "input-to-mesh p95", "normal consistency", "watertight", "boundary edges",
-                                 "non-manifold edges", "components", "self-intersecting pairs", "time s",
-                                 "peak MB"};
+                                 "non-manifold edges", "components", "genus", "Euler characteristic",
+                                 "self-intersecting pairs", "time s", "peak MB", "runs"};
   const std::vector<std::string> csv_headers =
     with_reference
       ? std::vector<std::string>{"method", "status", "vertices", "faces", "chamfer_l1", "hd95",
                                  "normal_consistency", "watertight", "boundary_edges", "nonmanifold_edges",
-                                 "components", "self_intersecting_pairs", "time_s", "peak_mb"}
+                                 "components", "genus", "euler", "self_intersecting_pairs", "time_s", "peak_mb", "runs"}
       : std::vector<std::string>{"method", "status", "vertices", "faces", "cloud_to_mesh_mean",
                                  "cloud_to_mesh_p95", "normal_consistency", "watertight", "boundary_edges",
-                                 "nonmanifold_edges", "components", "self_intersecting_pairs", "time_s",
-                                 "peak_mb"};
+                                 "nonmanifold_edges", "components", "genus", "euler", "self_intersecting_pairs",
+                                 "time_s", "peak_mb", "runs"};
   std::ostringstream md, csv;
   md << "# Reconstruction comparison\n\n";
   md << "Input: `" << input << "` (" << s.cloud.size() << " points, "
@@ -1031,7 +1074,8 @@ main(int argc, char** argv)
   md << "- Vertices/faces are counted after welding identical coordinates by the evaluation; "
         "vertices are the referenced ones.\n";
   md << "- Time: wall time of the reconstruction in its child process (peers include normal "
-        "estimation when the input has none), without writing the mesh.\n";
+        "estimation when the input has none), without writing the mesh"
+     << (settings.runs > 1 ? "; median of the runs (peak MB: the largest of the runs)" : "") << ".\n";
   char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "- Peak MB: ru_maxrss of the method's forked child: the parent's anonymous pages it "
