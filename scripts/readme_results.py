@@ -3,8 +3,10 @@
 
 Inputs (run the scripts first): out/bench/bunny.md (bench_bunny.sh), bench/results/bunny_compare.md
 (bench_compare.sh), out/bench/adaptivity.md, figure2_cube.md, figure4.md (bench_adaptivity.sh),
-out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh).
-The section sits between the markers <!-- results:begin --> and <!-- results:end -->.
+out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh),
+bench/results/suite.md and suite_<input>.png (bench_suite.sh).
+The section sits between the markers <!-- results:begin --> and <!-- results:end -->. A subsection
+whose inputs are missing (out/ is not committed) keeps its current text in the README.
 """
 import os
 import re
@@ -27,13 +29,36 @@ def compare_table():
     return "\n".join(line for line in lines if line.startswith("|"))
 
 
-section = f"""<!-- results:begin -->
-All figures below are written by the repository's scripts on this project's machine (2 cores,
+def suite_section():
+    """The summary and full tables, notes and pictures of bench/results/suite.md, with the pictures'
+    links made relative to the README."""
+    text = open(os.path.join(root, "bench/results/suite.md")).read()
+    out, skip = [], True
+    for line in text.splitlines():
+        if line.startswith("# "):
+            continue  # the file's title: the subsection's heading here
+        if line.startswith("## "):
+            line = "#" + line  # one level down, under the subsection
+        m = re.match(r"!\[(.*)\]\((suite_[A-Za-z0-9_]+\.png)\)$", line)
+        if m:
+            if not os.path.exists(os.path.join(root, "bench/results", m.group(2))):
+                raise FileNotFoundError(2, "missing picture", os.path.join(root, "bench/results", m.group(2)))
+            line = "![%s](bench/results/%s)" % (m.group(1), m.group(2))
+        out.append(line)
+    body = "\n".join(out).strip("\n")
+    return "\n" + body.replace("(`scripts/bench_suite.sh`)\n", "", 1) + "\n"
+
+
+INTRO = """All figures below are written by the repository's scripts on this project's machine (2 cores,
 24 GiB, Debian 12); wall times are medians of 3 runs unless a table says one run, and vary by about
 ±20 % between runs on this shared machine. `python3 scripts/readme_results.py` rebuilds this section.
+"""
 
-### Bunny benchmark (`scripts/bench_bunny.sh`)
 
+def subsections():
+    """(heading, function giving the text under it); a function raises OSError when an input is missing."""
+    return [
+        ("Bunny benchmark (`scripts/bench_bunny.sh`)", lambda: f"""
 Input: the 10 raw Stanford bunny scans posed by `bun.conf`, every 10th point (36,228 points).
 pcl_simplex gets no normals; PCL's Poisson (`pcl_poisson_reconstruction -depth 8`) gets per-scan
 normals oriented toward each scan's sensor and, when Open3D is installed, Open3D's globally
@@ -47,9 +72,8 @@ per face for the triangle fans, minus the faces left out under the bunny where n
 (`bun_zipper.ply` itself is open there; `-open_missing 0` gives a watertight surface, measured
 once: Chamfer-L1 3.28e-4, HD95 8.9e-4, no self-intersection). The boundary edges of pcl_simplex are those deliberate openings only; it has no
 non-manifold edge and no self-intersection.
-
-### All PCL methods on the bunny (`scripts/bench_compare.sh`, one run)
-
+"""),
+        ("All PCL methods on the bunny (`scripts/bench_compare.sh`, one run)", lambda: f"""
 `pcl_simplex_compare` runs `pcl::SimplexMeshReconstruction` (no normals), `pcl::Poisson` (depth 8),
 `pcl::GreedyProjectionTriangulation` and `pcl::MarchingCubesHoppe` (the per-scan sensor normals),
 each in a child process (time and peak memory of the child), and draws every mesh with one camera:
@@ -57,9 +81,9 @@ each in a child process (time and peak memory of the child), and draws every mes
 {compare_table()}
 
 ![pcl_simplex, Poisson, GP3 and marching cubes on the bunny](bench/results/bunny_side_by_side.png)
-
-### Adaptivity (`scripts/bench_adaptivity.sh`)
-
+"""),
+        ("Benchmark suite (`scripts/bench_suite.sh`)", suite_section),
+        ("Adaptivity (`scripts/bench_adaptivity.sh`)", lambda: f"""
 Uniform levels without adaptation against metric adaptation + refinement, same input and metric:
 
 {table("out/bench/adaptivity.md")}
@@ -77,9 +101,8 @@ data-to-mesh distance as a fraction of the data's diagonal; the large p95 comes 
 the open face scan that a closed sphere cannot reach from outside):
 
 {table("out/bench/figure4.md")}
-
-### Robustness (`scripts/robustness_sweep.sh`, one run per case)
-
+"""),
+        ("Robustness (`scripts/robustness_sweep.sh`, one run per case)", lambda: f"""
 `pcl_simplex_perturb` adds Gaussian noise (σ = 0.25–1 % of the diagonal) or uniform outliers (1–10 %
 of the points in the box grown by 10 %), or 3 of the 10 bunny scans are dropped; inputs are the bunny
 and an analytic torus (R = 1, a = 0.4) with a fine reference triangulation; `pcl_simplex_compare
@@ -95,19 +118,44 @@ are ignored (`-outliers 3`), so uniform outliers barely change its result, where
 tenfold. On noisy inputs the external force averages more points (the noise ratio of
 `core/noise.h` picks 14–28 of them here instead of 4), which keeps pcl_simplex ahead at every noise
 level (at 1 % noise its Chamfer-L1 is 26 % below the next method on the bunny, 38 % on the torus).
-
-### Throughput (`scripts/bench_throughput.sh`)
-
+"""),
+        ("Throughput (`scripts/bench_throughput.sh`)", lambda: f"""
 One deformation iteration (geometry, internal and external forces, 100k data points, 2 threads,
 Google Benchmark medians of 3):
 
 {table("out/bench/throughput.md")}
-<!-- results:end -->"""
+"""),
+    ]
+
+
+def current_subsections(readme):
+    """heading -> text of the README's present results subsections."""
+    m = re.search(r"<!-- results:begin -->(.*)<!-- results:end -->", readme, flags=re.S)
+    found = {}
+    if m:
+        for part in m.group(1).split("\n### ")[1:]:
+            heading, _, text = part.partition("\n")
+            found[heading] = text
+    return found
+
 
 path = os.path.join(root, "README.md")
 readme = open(path).read()
 if "<!-- results:begin -->" not in readme:
     sys.exit("README.md has no <!-- results:begin --> marker")
+present = current_subsections(readme)
+section = "<!-- results:begin -->\n" + INTRO
+for heading, build in subsections():
+    try:
+        text = build()
+    except OSError as e:
+        if heading not in present:
+            print("left out: %s (%s is missing)" % (heading, os.path.relpath(str(e.filename), root)))
+            continue
+        print("kept as it is: %s (%s is missing)" % (heading, os.path.relpath(str(e.filename), root)))
+        text = present[heading]
+    section += "\n### " + heading + "\n" + text.rstrip("\n") + "\n"
+section += "<!-- results:end -->"
 readme = re.sub(r"<!-- results:begin -->.*<!-- results:end -->", lambda _: section, readme, flags=re.S)
 open(path + ".tmp", "w").write(readme)
 os.replace(path + ".tmp", path)

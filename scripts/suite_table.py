@@ -1,0 +1,227 @@
+#!/usr/bin/env python3
+"""Tables of the benchmark suite: suite_table.py OUT RESULTS INPUT...
+
+Reads OUT/<input>/results.csv and <method>.json (pcl_simplex_compare), reference.json
+(pcl_simplex_evaluate REF -cloud points: the reference's topology and the input's distance to it),
+steps.txt (steps that failed) and commit.txt for every INPUT that was run, and writes
+RESULTS/suite.md: a summary table (one row per input), the full table (one row per input and
+method) and the pictures RESULTS/suite_<input>.png that exist. Standard library only.
+"""
+import csv
+import json
+import os
+import re
+import sys
+
+INPUTS = {
+    "bunny_10": ("bunny, every 10th point",
+                 "the 10 Stanford scans posed by `bun.conf`, every 10th point (`pcl_simplex_merge_scans -every 10`)",
+                 "`bun_zipper.ply` (open where no scan saw the bunny, under it)"),
+    "bunny_full": ("bunny, full resolution",
+                   "the 10 Stanford scans posed by `bun.conf`, every point (`pcl_simplex_merge_scans`)",
+                   "`bun_zipper.ply`"),
+    "hand": ("hand", "`hand/hand_50k.pcd` (uniform samples of `hand.ply`)", "`hand.ply`"),
+    "igea": ("Igea", "`igea/igea_50k.pcd` (uniform samples of `igea.ply`)",
+             "`igea.ply` (one `tristrips` list, decoded by the evaluator)"),
+    "3holes": ("3holes", "`topology/3holes_50k.pcd` (uniform samples)", "`3holes.off`"),
+    "fertility": ("fertility", "`topology/fertility_50k.pcd` (uniform samples)", "`fertility.off`"),
+    "fran": ("Cyberware face", "`cyberware_fran/fran_cut` decoded by `pcl_cyberware2pcd -window`: the 26,460 samples "
+             "of its data window",
+             "`fran.g` (VTK's triangulation of the same samples, BYU). The reference is the scan itself: an open "
+             "single-view surface (the face and the front of the neck, one boundary loop), so accuracy penalises "
+             "any surface a method adds where the scanner saw nothing (Poisson closes the head; pcl_simplex leaves "
+             "out faces with no data near them) and completeness any part of the scan a method misses; it measures "
+             "fidelity to the range data, not to the person's head"),
+    "block": ("staircase block (sharp edges)",
+              "synthetic: 50,000 points uniformly on a 3-step staircase block 1 x 0.6 x 0.5 (`scripts/suite_inputs.py`)",
+              "the exact polyhedron (48 triangles)"),
+    "comb": ("comb (thin teeth)",
+             "synthetic: 50,000 points uniformly on a bar with 6 teeth 0.04 thick (3 % of the diagonal, ~5 point "
+             "spacings), gaps 0.152 (`scripts/suite_inputs.py`)",
+             "the exact polyhedron (140 triangles)"),
+}
+METHODS = [("simplex", "pcl_simplex"), ("poisson", "Poisson d8"), ("gp3", "GP3")]
+
+
+def num(x):
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return None
+    return v if v == v else None
+
+
+def milli(x, digits=3):
+    v = num(x)
+    if v is None:
+        return "-"
+    v *= 1e3
+    return "%.*g" % (digits, v) if abs(v) >= 1e-3 else "< 0.001"
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def genus_cell(row):
+    g, c = row.get("genus", ""), row.get("components", "")
+    if c == "":
+        return "-"
+    return "%s (%s)" % (g if g not in ("", "undefined") else "-", c)
+
+
+def count_cell(n):
+    return "{:,}".format(n) if isinstance(n, int) else "-"
+
+
+def reference_cell(ref):
+    if not ref:
+        return "-", "-"
+    topo = ref.get("topology", {})
+    g = topo.get("genus")
+    closed = topo.get("watertight")
+    what = "closed" if closed else "open (%s boundary edges)" % topo.get("boundary_edges", "?")
+    text = "%s, genus %s" % (what, g if g is not None else "-")
+    dist = ref.get("mean")
+    return text, milli(dist)
+
+
+def main():
+    out, results, names = sys.argv[1], sys.argv[2], sys.argv[3:]
+    summary = ["| input | points | reference | input to reference, mean | Chamfer-L1 pcl_simplex / Poisson / GP3 "
+               "| HD95 pcl_simplex / Poisson / GP3 | Chamfer-L1 ratio simplex / Poisson | time ratio simplex / Poisson |",
+               "|---|--:|---|--:|---|---|--:|--:|"]
+    full = ["| input | method | status | Chamfer-L1 | HD95 | normal consistency | vertices | watertight "
+            "| boundary edges | non-manifold edges | self-intersecting pairs | genus (components) | time s | peak MB |",
+            "|---|---|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|"]
+    pictures, descriptions, notes, runs, commits, comparisons, samples = [], [], [], set(), set(), [], set()
+    for name in names:
+        d = os.path.join(out, name)
+        if not os.path.isdir(d) or name not in INPUTS:
+            continue
+        label, source, reference = INPUTS[name]
+        descriptions.append("- **%s**: %s; reference %s." % (label, source, reference))
+        try:
+            commits.add(open(os.path.join(d, "commit.txt")).read().strip())
+        except OSError:
+            pass
+        steps = []
+        try:
+            steps = [s.strip() for s in open(os.path.join(d, "steps.txt")) if s.strip()]
+        except OSError:
+            pass
+        for s in steps:
+            notes.append("- %s: %s" % (label, s))
+        try:
+            m = re.search(r"; (\d+) samples per surface", open(os.path.join(d, "results.md")).read())
+            if m:
+                samples.add("{:,}".format(int(m.group(1))))
+        except OSError:
+            pass
+        ref = load_json(os.path.join(d, "reference.json"))
+        ref_text, ref_dist = reference_cell(ref)
+        points = (ref or {}).get("count")
+        rows = {}
+        try:
+            rows = {r["method"]: r for r in csv.DictReader(open(os.path.join(d, "results.csv")))}
+        except OSError:
+            pass
+        if not rows:
+            why = steps[0] if steps else "not run"
+            full.append("| %s | (all) | %s | - | - | - | - | - | - | - | - | - | - | - |" % (label, why.replace("|", "/")))
+            summary.append("| %s | %s | %s | %s | - | - | - | - |" % (label, count_cell(points), ref_text, ref_dist))
+            continue
+        for m, mlabel in METHODS:
+            r = rows.get(m)
+            if r is None:
+                full.append("| %s | %s | not run | - | - | - | - | - | - | - | - | - | - | - |" % (label, mlabel))
+                continue
+            ok = r.get("status") == "ok"
+            runs.add(r.get("runs", "1"))
+            js = load_json(os.path.join(d, m + ".json")) or {}
+            note = js.get("note", "")
+            status = r.get("status", "-")
+            if ok and "crosses itself" in note:
+                status = "ok, crosses itself"
+            full.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                label, mlabel, status.replace("|", "/"), milli(r.get("chamfer_l1")), milli(r.get("hd95")),
+                r.get("normal_consistency") or "-", r.get("vertices") or "-", r.get("watertight") or "-",
+                r.get("boundary_edges") or "-", r.get("nonmanifold_edges") or "-",
+                r.get("self_intersecting_pairs") or "-", genus_cell(r), r.get("time_s") or "-",
+                "%.0f" % num(r["peak_mb"]) if num(r.get("peak_mb")) is not None else "-"))
+            if m == "simplex" and "self-intersecting triangles" in note:
+                notes.append("- %s, pcl_simplex: %s" % (label, note.split("; ", 1)[1] if "; " in note else note))
+
+        def pick(key, m):
+            r = rows.get(m, {})
+            return num(r.get(key)) if r.get("status") == "ok" else None
+
+        def ratio(key):
+            a, b = pick(key, "simplex"), pick(key, "poisson")
+            return "%.2f" % (a / b) if a is not None and b else "-"
+
+        if pick("chamfer_l1", "simplex") is not None and pick("chamfer_l1", "poisson"):
+            comparisons.append((label, pick("chamfer_l1", "simplex"), pick("chamfer_l1", "poisson"),
+                                pick("time_s", "simplex"), pick("time_s", "poisson")))
+        three = lambda key: " / ".join(milli(pick(key, m)) if pick(key, m) is not None else "-" for m, _ in METHODS)
+        summary.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            label, count_cell(points), ref_text, ref_dist,
+            three("chamfer_l1"), three("hd95"), ratio("chamfer_l1"), ratio("time_s")))
+        png = "suite_%s.png" % name
+        if os.path.exists(os.path.join(results, png)):
+            pictures.append((label, png))
+
+    # Where pcl_simplex stands against Poisson, input by input (from the numbers above).
+    if comparisons:
+        text_cmp = ["## pcl_simplex against Poisson", ""]
+        for label, a, b, ta, tb in comparisons:
+            if a > b:
+                line = "- %s: pcl_simplex loses, Chamfer-L1 %.2f x Poisson's (%s against %s)" % (label, a / b, milli(a), milli(b))
+            else:
+                line = "- %s: pcl_simplex wins, Chamfer-L1 %.2f x Poisson's (%s against %s)" % (label, a / b, milli(a), milli(b))
+            if ta is not None and tb:
+                line += "; wall time %.2f x Poisson's" % (ta / tb)
+            text_cmp.append(line + ".")
+        text_cmp.append("")
+    else:
+        text_cmp = []
+    runs_text = "median of %s runs" % "/".join(sorted(runs)) if runs and runs != {"1"} else "one run"
+    text = ["# Benchmark suite (`scripts/bench_suite.sh`)", "",
+            "pcl_simplex with its defaults and no normals against PCL's Poisson (depth 8) and greedy projection "
+            "(GP3), all three on the same input in the same run of `pcl_simplex_compare` (each method in a child "
+            "process: wall time of the reconstruction, peak resident memory of the child). The peers get normals "
+            "estimated and consistently oriented by Open3D (`shared/tools/normals.py`, k = 20) as the input's normal "
+            "fields; pcl_simplex reads the x, y, z of the same file. "
+            "**Distances (Chamfer-L1, HD95, input to reference) are in units of 1e-3 of the reference's "
+            "bounding-box diagonal**, point-to-triangle, %s samples per surface, measured by the repository's "
+            "evaluator. Chamfer-L1 = mean of accuracy (output to reference) and completeness (reference to output); "
+            "HD95 = 95th percentile of both directions. Vertices: referenced vertices of the output triangle mesh. "
+            "Wall times: %s, on a 2-core machine shared with other builds: noisy (±20 %% or more)."
+            % (" / ".join(sorted(samples)) or "-", runs_text),
+            "", "## Summary", "", *summary, "", *text_cmp, "## Every method", "", *full, "",
+            "GP3 runs with the compare tool's settings (search radius 2.5 x the mean nearest-neighbour spacing, "
+            "mu 2.5, at most 100 neighbours): on uniformly random samples (every input but the bunny scans and the "
+            "face) that radius leaves many small holes (its boundary edges and components above).", ""]
+    text += ["## Inputs", "", *descriptions, ""]
+    if notes:
+        text += ["## Notes from the run", "", *notes, ""]
+    if commits:
+        text += ["Measured at commit %s." % ", ".join(sorted(commits)), ""]
+    if pictures:
+        text += ["## Pictures (pcl_simplex | Poisson | GP3, one camera per input)", ""]
+        for label, png in pictures:
+            text += ["%s:" % label, "", "![%s](%s)" % (label, png), ""]
+    path = os.path.join(results, "suite.md")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(text))
+    os.replace(path + ".tmp", path)
+    print("\n".join(summary))
+    print("wrote", path)
+
+
+if __name__ == "__main__":
+    main()
