@@ -148,6 +148,16 @@ now()
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/** CPU time of this process (all its threads), in seconds. */
+double
+processCpuSeconds()
+{
+  struct timespec t;
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0)
+    return std::nan("");
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 /** Everything a child needs (set up before the first fork). */
 struct Setup
 {
@@ -164,6 +174,7 @@ struct Setup
 struct ChildReport
 {
   double seconds = 0.0;
+  double cpu_seconds = 0.0; ///< CPU time of the child's threads over the same span
   char note[240] = {0};
 };
 
@@ -314,6 +325,7 @@ int
 runMethod(const std::string& method, const Setup& s, ChildReport& report)
 {
   const double t0 = now();
+  const double cpu0 = processCpuSeconds();
   pcl::PolygonMesh mesh;
   std::string note;
   try {
@@ -341,6 +353,7 @@ runMethod(const std::string& method, const Setup& s, ChildReport& report)
       if (cloud->size() < 3) {
         setNote(report, "fewer than 3 points with a normal");
         report.seconds = now() - t0;
+        report.cpu_seconds = processCpuSeconds() - cpu0;
         return 2;
       }
       if (method == "poisson") {
@@ -393,14 +406,17 @@ runMethod(const std::string& method, const Setup& s, ChildReport& report)
     }
   } catch (const std::exception& e) {
     report.seconds = now() - t0;
+    report.cpu_seconds = processCpuSeconds() - cpu0;
     setNote(report, std::string("exception: ") + e.what());
     return 4;
   } catch (...) {
     report.seconds = now() - t0;
+    report.cpu_seconds = processCpuSeconds() - cpu0;
     setNote(report, "unknown exception");
     return 4;
   }
   report.seconds = now() - t0;
+  report.cpu_seconds = processCpuSeconds() - cpu0;
   if (mesh.polygons.empty() || mesh.cloud.width * mesh.cloud.height == 0) {
     setNote(report, note + "; empty mesh");
     return 2;
@@ -418,6 +434,7 @@ struct Result
   std::string status;
   std::string note;
   double seconds = 0.0;
+  double cpu_seconds = 0.0;   ///< CPU time of the method's threads (median of the runs)
   double peak_mb = 0.0;
   int runs = 1;               ///< runs measured (seconds: their median, peak_mb: their largest)
   double seconds_min = 0.0;   ///< fastest and slowest run
@@ -477,6 +494,9 @@ forkAndRun(const std::string& method, const Setup& s, Result& r)
   r.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0; // kB on Linux
   const bool have_report = got == static_cast<ssize_t>(sizeof(report));
   r.seconds = have_report ? report.seconds : wall;
+  r.cpu_seconds = have_report ? report.cpu_seconds
+                              : static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                                  1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   if (have_report) {
     report.note[sizeof(report.note) - 1] = '\0';
     r.note = report.note;
@@ -565,6 +585,7 @@ rowCells(const Result& r, bool with_reference)
   c.push_back(e ? std::to_string(t.euler_characteristic) : "");
   c.push_back(e && t.self_intersections_computed ? std::to_string(t.self_intersections.pairs) : "");
   c.push_back(fmt(r.seconds, "%.2f"));
+  c.push_back(fmt(r.cpu_seconds, "%.2f"));
   c.push_back(fmt(r.peak_mb, "%.1f"));
   c.push_back(std::to_string(r.runs));
   return c;
@@ -906,7 +927,7 @@ main(int argc, char** argv)
 
   std::vector<Result> results(methods.size());
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    std::vector<double> times;
+    std::vector<double> times, cpu_times;
     double peak = 0.0;
     for (int run = 0; run < settings.runs; ++run) {
       print_highlight("Running ");
@@ -921,15 +942,21 @@ main(int argc, char** argv)
       if (!r.ok)
         break; // a failed run is the result (its status), not repeated
       times.push_back(r.seconds);
+      cpu_times.push_back(r.cpu_seconds);
       peak = std::max(peak, r.peak_mb);
     }
     Result& r = results[i];
     r.runs = std::max<int>(1, static_cast<int>(times.size()));
     r.seconds_min = r.seconds_max = r.seconds;
     if (r.ok && !times.empty()) {
+      const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+      };
+      r.seconds = median(times);
+      r.cpu_seconds = median(cpu_times);
       std::sort(times.begin(), times.end());
-      const std::size_t n = times.size();
-      r.seconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
       r.seconds_min = times.front();
       r.seconds_max = times.back();
       r.peak_mb = peak;
@@ -980,7 +1007,8 @@ main(int argc, char** argv)
     r.evaluated = true;
     ev::JsonObject json;
     json.add("method", r.method).add("seconds", r.seconds).add("peak_mb", r.peak_mb).add("runs", r.runs);
-    json.add("seconds_min", r.seconds_min).add("seconds_max", r.seconds_max).add("note", r.note);
+    json.add("seconds_min", r.seconds_min).add("seconds_max", r.seconds_max).add("cpu_seconds", r.cpu_seconds);
+    json.add("note", r.note);
     if (with_reference)
       json.add("evaluation", ev::toJson(r.report));
     else
@@ -1023,20 +1051,22 @@ main(int argc, char** argv)
     with_reference
       ? std::vector<std::string>{"method", "status", "vertices", "faces", "Chamfer-L1", "HD95",
                                  "normal consistency", "watertight", "boundary edges", "non-manifold edges",
-                                 "components", "genus", "Euler characteristic", "self-intersecting pairs", "time s", "peak MB", "runs"}
+                                 "components", "genus", "Euler characteristic", "self-intersecting pairs",
+                                 "time s", "CPU s", "peak MB", "runs"}
       : std::vector<std::string>{"method", "status", "vertices", "faces", "input-to-mesh mean",
                                  "input-to-mesh p95", "normal consistency", "watertight", "boundary edges",
                                  "non-manifold edges", "components", "genus", "Euler characteristic",
-                                 "self-intersecting pairs", "time s", "peak MB", "runs"};
+                                 "self-intersecting pairs", "time s", "CPU s", "peak MB", "runs"};
   const std::vector<std::string> csv_headers =
     with_reference
       ? std::vector<std::string>{"method", "status", "vertices", "faces", "chamfer_l1", "hd95",
                                  "normal_consistency", "watertight", "boundary_edges", "nonmanifold_edges",
-                                 "components", "genus", "euler", "self_intersecting_pairs", "time_s", "peak_mb", "runs"}
+                                 "components", "genus", "euler", "self_intersecting_pairs", "time_s", "cpu_s",
+                                 "peak_mb", "runs"}
       : std::vector<std::string>{"method", "status", "vertices", "faces", "cloud_to_mesh_mean",
                                  "cloud_to_mesh_p95", "normal_consistency", "watertight", "boundary_edges",
                                  "nonmanifold_edges", "components", "genus", "euler", "self_intersecting_pairs",
-                                 "time_s", "peak_mb", "runs"};
+                                 "time_s", "cpu_s", "peak_mb", "runs"};
   std::ostringstream md, csv;
   md << "# Reconstruction comparison\n\n";
   md << "Input: `" << input << "` (" << s.cloud.size() << " points, "
@@ -1075,7 +1105,9 @@ main(int argc, char** argv)
         "vertices are the referenced ones.\n";
   md << "- Time: wall time of the reconstruction in its child process (peers include normal "
         "estimation when the input has none), without writing the mesh"
-     << (settings.runs > 1 ? "; median of the runs (peak MB: the largest of the runs)" : "") << ".\n";
+     << (settings.runs > 1 ? "; median of the runs (peak MB: the largest of the runs)" : "")
+     << ". CPU s: CPU time of all the method's threads over the same span (less sensitive to other load on "
+        "the machine than the wall time).\n";
   char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "- Peak MB: ru_maxrss of the method's forked child: the parent's anonymous pages it "

@@ -247,7 +247,8 @@ TEST_F(CompareTool, DoublePrecisionInput)
 TEST_F(CompareTool, RepeatedRunsAndGenusColumns)
 {
   // -runs 3: every method runs three times (median time, largest peak), the table says so; the
-  // genus and Euler characteristic of each mesh are columns (a sphere: genus 0, chi 2).
+  // genus and Euler characteristic of each mesh and the CPU time of each method are columns (a
+  // sphere: genus 0, chi 2).
   const auto r = runLogged(quote(cloud_) + " -reference " + quote(reference_) + " -out " + quote(path("out")) +
                            " -methods simplex,poisson -depth 6 -samples 5000 -threads 2 -runs 3 -no_png");
   ASSERT_EQ(r.code, 0) << r.log;
@@ -256,7 +257,7 @@ TEST_F(CompareTool, RepeatedRunsAndGenusColumns)
   std::string header;
   ASSERT_TRUE(std::getline(csv, header));
   EXPECT_EQ(header, "method,status,vertices,faces,chamfer_l1,hd95,normal_consistency,watertight,boundary_edges,"
-                    "nonmanifold_edges,components,genus,euler,self_intersecting_pairs,time_s,peak_mb,runs");
+                    "nonmanifold_edges,components,genus,euler,self_intersecting_pairs,time_s,cpu_s,peak_mb,runs");
   for (const char* method : {"simplex", "poisson"}) {
     std::string row;
     ASSERT_TRUE(std::getline(csv, row));
@@ -264,11 +265,12 @@ TEST_F(CompareTool, RepeatedRunsAndGenusColumns)
     std::stringstream ss(row);
     for (std::string c; std::getline(ss, c, ',');)
       cells.push_back(c);
-    ASSERT_EQ(cells.size(), 17u) << row;
+    ASSERT_EQ(cells.size(), 18u) << row;
     EXPECT_EQ(cells[0], method);
     EXPECT_EQ(cells[1], "ok") << row;
     EXPECT_EQ(cells[11], "0") << row; // genus
-    EXPECT_EQ(cells[16], "3") << row; // runs
+    EXPECT_GT(std::stod(cells[15]), 0.0) << row; // CPU s: the method's threads did work
+    EXPECT_EQ(cells[17], "3") << row; // runs
     const std::string json = readAll(path(std::string("out/") + method + ".json"));
     EXPECT_CONTAINS(json, "\"runs\": 3");
     EXPECT_CONTAINS(json, "\"seconds_min\": ");
