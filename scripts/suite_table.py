@@ -93,12 +93,15 @@ def reference_cell(ref):
 def main():
     out, results, names = sys.argv[1], sys.argv[2], sys.argv[3:]
     summary = ["| input | points | reference | input to reference, mean | Chamfer-L1 pcl_simplex / Poisson / GP3 "
-               "| HD95 pcl_simplex / Poisson / GP3 | Chamfer-L1 ratio simplex / Poisson | time ratio simplex / Poisson |",
-               "|---|--:|---|--:|---|---|--:|--:|"]
+               "| HD95 pcl_simplex / Poisson / GP3 | Chamfer-L1 ratio simplex / Poisson | time ratio simplex / Poisson "
+               "(wall, median) | CPU time ratio simplex / Poisson |",
+               "|---|--:|---|--:|---|---|--:|--:|--:|"]
     full = ["| input | method | status | Chamfer-L1 | HD95 | normal consistency | vertices | watertight "
-            "| boundary edges | non-manifold edges | self-intersecting pairs | genus (components) | time s | peak MB |",
-            "|---|---|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|"]
+            "| boundary edges | non-manifold edges | self-intersecting pairs | genus (components) | time s (median) "
+            "| time s (fastest) | CPU s | peak MB |",
+            "|---|---|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|"]
     pictures, descriptions, notes, runs, commits, comparisons, samples = [], [], [], set(), set(), [], set()
+    spread = []  # (slowest / fastest run, input, method)
     for name in names:
         d = os.path.join(out, name)
         if not os.path.isdir(d) or name not in INPUTS:
@@ -132,13 +135,13 @@ def main():
             pass
         if not rows:
             why = steps[0] if steps else "not run"
-            full.append("| %s | (all) | %s | - | - | - | - | - | - | - | - | - | - | - |" % (label, why.replace("|", "/")))
-            summary.append("| %s | %s | %s | %s | - | - | - | - |" % (label, count_cell(points), ref_text, ref_dist))
+            full.append("| %s | (all) | %s |%s" % (label, why.replace("|", "/"), " - |" * 13))
+            summary.append("| %s | %s | %s | %s |%s" % (label, count_cell(points), ref_text, ref_dist, " - |" * 5))
             continue
         for m, mlabel in METHODS:
             r = rows.get(m)
             if r is None:
-                full.append("| %s | %s | not run | - | - | - | - | - | - | - | - | - | - | - |" % (label, mlabel))
+                full.append("| %s | %s | not run |%s" % (label, mlabel, " - |" * 13))
                 continue
             ok = r.get("status") == "ok"
             runs.add(r.get("runs", "1"))
@@ -147,11 +150,15 @@ def main():
             status = r.get("status", "-")
             if ok and "crosses itself" in note:
                 status = "ok, crosses itself"
-            full.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            fastest, slowest = num(js.get("seconds_min")), num(js.get("seconds_max"))
+            if ok and fastest and slowest and num(r.get("runs")) and num(r.get("runs")) > 1:
+                spread.append((slowest / fastest, label, mlabel))
+            full.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 label, mlabel, status.replace("|", "/"), milli(r.get("chamfer_l1")), milli(r.get("hd95")),
                 r.get("normal_consistency") or "-", r.get("vertices") or "-", r.get("watertight") or "-",
                 r.get("boundary_edges") or "-", r.get("nonmanifold_edges") or "-",
                 r.get("self_intersecting_pairs") or "-", genus_cell(r), r.get("time_s") or "-",
+                "%.2f" % fastest if ok and fastest is not None else "-", r.get("cpu_s") or "-",
                 "%.0f" % num(r["peak_mb"]) if num(r.get("peak_mb")) is not None else "-"))
             if m == "simplex" and "self-intersecting triangles" in note:
                 notes.append("- %s, pcl_simplex: %s" % (label, note.split("; ", 1)[1] if "; " in note else note))
@@ -166,11 +173,12 @@ def main():
 
         if pick("chamfer_l1", "simplex") is not None and pick("chamfer_l1", "poisson"):
             comparisons.append((label, pick("chamfer_l1", "simplex"), pick("chamfer_l1", "poisson"),
-                                pick("time_s", "simplex"), pick("time_s", "poisson")))
+                                pick("time_s", "simplex"), pick("time_s", "poisson"),
+                                pick("cpu_s", "simplex"), pick("cpu_s", "poisson")))
         three = lambda key: " / ".join(milli(pick(key, m)) if pick(key, m) is not None else "-" for m, _ in METHODS)
-        summary.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        summary.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             label, count_cell(points), ref_text, ref_dist,
-            three("chamfer_l1"), three("hd95"), ratio("chamfer_l1"), ratio("time_s")))
+            three("chamfer_l1"), three("hd95"), ratio("chamfer_l1"), ratio("time_s"), ratio("cpu_s")))
         png = "suite_%s.png" % name
         if os.path.exists(os.path.join(results, png)):
             pictures.append((label, png))
@@ -178,17 +186,24 @@ def main():
     # Where pcl_simplex stands against Poisson, input by input (from the numbers above).
     if comparisons:
         text_cmp = ["## pcl_simplex against Poisson", ""]
-        for label, a, b, ta, tb in comparisons:
+        for label, a, b, ta, tb, ca, cb in comparisons:
             if a > b:
                 line = "- %s: pcl_simplex loses, Chamfer-L1 %.2f x Poisson's (%s against %s)" % (label, a / b, milli(a), milli(b))
             else:
                 line = "- %s: pcl_simplex wins, Chamfer-L1 %.2f x Poisson's (%s against %s)" % (label, a / b, milli(a), milli(b))
             if ta is not None and tb:
                 line += "; wall time %.2f x Poisson's" % (ta / tb)
+            if ca is not None and cb:
+                line += ", CPU time %.2f x" % (ca / cb)
             text_cmp.append(line + ".")
         text_cmp.append("")
     else:
         text_cmp = []
+    spread_text = ""
+    if spread:
+        worst = max(spread)
+        spread_text = (": the slowest of a method's runs took up to %.1f x its fastest (%s, %s)"
+                       % (worst[0], worst[2], worst[1]))
     runs_text = "median of %s runs" % "/".join(sorted(runs)) if runs and runs != {"1"} else "one run"
     text = ["# Benchmark suite (`scripts/bench_suite.sh`)", "",
             "pcl_simplex with its defaults and no normals against PCL's Poisson (depth 8) and greedy projection "
@@ -200,8 +215,9 @@ def main():
             "bounding-box diagonal**, point-to-triangle, %s samples per surface, measured by the repository's "
             "evaluator. Chamfer-L1 = mean of accuracy (output to reference) and completeness (reference to output); "
             "HD95 = 95th percentile of both directions. Vertices: referenced vertices of the output triangle mesh. "
-            "Wall times: %s, on a 2-core machine shared with other builds: noisy (±20 %% or more)."
-            % (" / ".join(sorted(samples)) or "-", runs_text),
+            "Wall times: %s (and the fastest run), on a 2-core machine shared with other builds, so noisy%s; "
+            "CPU s is the CPU time of the method's threads (median), which other load changes less."
+            % (" / ".join(sorted(samples)) or "-", runs_text, spread_text),
             "", "## Summary", "", *summary, "", *text_cmp, "## Every method", "", *full, "",
             "GP3 runs with the compare tool's settings (search radius 2.5 x the mean nearest-neighbour spacing, "
             "mu 2.5, at most 100 neighbours): on uniformly random samples (every input but the bunny scans and the "
