@@ -96,8 +96,9 @@ view_of() {
   rm -rf "$dir" "$RESULTS/suite_$name.png" # nothing of an earlier run stands beside this one's
   mkdir -p "$dir"
   : > "$dir/steps.txt" # one "step: status" line per step that did not succeed
-  { git rev-parse --short HEAD; git diff --quiet HEAD -- || echo "(with uncommitted changes)"; } 2> /dev/null |
-    paste -sd' ' > "$dir/commit.txt" || true
+  # The commit measured, and the tracked files that differ from it (none for a clean measurement).
+  { git rev-parse --short HEAD; git diff --name-only HEAD -- | paste -sd' ' | sed 's/^./(uncommitted: &/; s/.$/&)/'; } \
+    2> /dev/null | paste -sd' ' | sed 's/ *$//' > "$dir/commit.txt" || true
   if ! prepare "$name" "$dir" > "$dir/prepare.log" 2>&1; then
     echo "input: preparation failed (see $dir/prepare.log)" | tee -a "$dir/steps.txt"
     continue

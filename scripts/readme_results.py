@@ -38,7 +38,7 @@ def suite_section():
         if line.startswith("# "):
             continue  # the file's title: the subsection's heading here
         if line.startswith("## "):
-            line = "#" + line  # one level down, under the subsection
+            line = "##" + line  # two levels down, under the subsection (### here)
         m = re.match(r"!\[(.*)\]\((suite_[A-Za-z0-9_]+\.png)\)$", line)
         if m:
             if not os.path.exists(os.path.join(root, "bench/results", m.group(2))):
@@ -51,7 +51,8 @@ def suite_section():
 
 INTRO = """All figures below are written by the repository's scripts on this project's machine (2 cores,
 24 GiB, Debian 12); wall times are medians of 3 runs unless a table says one run, and vary by about
-±20 % between runs on this shared machine. `python3 scripts/readme_results.py` rebuilds this section.
+±20 % between runs on this shared machine, and by several times while other builds run (the benchmark
+suite gives the spread it saw, and CPU times). `python3 scripts/readme_results.py` rebuilds this section.
 """
 
 

@@ -226,7 +226,7 @@ def main():
     if notes:
         text += ["## Notes from the run", "", *notes, ""]
     if commits:
-        text += ["Measured at commit %s." % ", ".join(sorted(commits)), ""]
+        text += ["Measured at commit %s." % "; ".join(sorted(commits)), ""]
     if pictures:
         text += ["## Pictures (pcl_simplex | Poisson | GP3, one camera per input)", ""]
         for label, png in pictures:
