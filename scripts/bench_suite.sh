@@ -21,6 +21,12 @@
 #   THREADS=t                  threads for every method and the metrics (0 = all cores)
 #   SAMPLES=n                  samples per surface for the metrics (200000)
 #   TIMEOUT=s                  limit of one input's pcl_simplex_compare run (7200 s)
+#   SINGLE_THREAD=0|1          also time every method on one thread (1, default): a second
+#                              pcl_simplex_compare run with -threads 1 and 2,000 samples (the
+#                              metrics are those of the first run), into out/suite/<input>/threads1;
+#                              on a loaded machine OpenMP threads spin while they wait for a core,
+#                              so the CPU time of a one-thread run is the steadier measure of work
+#   SINGLE_THREAD_ONLY=1       only that timing pass, on the inputs of an earlier run
 #   TABLE_ONLY=1               only rebuild the tables and pictures' links from out/suite
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,6 +35,7 @@ SUITE=${SUITE:-$ALL}
 RUNS=${RUNS:-3}
 THREADS=${THREADS:-0}
 SAMPLES=${SAMPLES:-200000}
+SINGLE_THREAD=${SINGLE_THREAD:-1}
 TIMEOUT=${TIMEOUT:-7200}
 DATA=${DATA:-../shared/data}
 TOOLS=${TOOLS:-../shared/tools}
@@ -90,15 +97,44 @@ view_of() {
   esac
 }
 
+# record_commit FILE: the commit measured, and the tracked files that differ from it (none for a
+# clean measurement).
+record_commit() {
+  { git rev-parse --short HEAD; git diff --name-only HEAD -- | paste -sd' ' | sed 's/^./(uncommitted: &/; s/.$/&)/'; } \
+    2> /dev/null | paste -sd' ' | sed 's/ *$//' > "$1" || true
+}
+
+# single_thread NAME: the one-thread timing pass (its own folder; failures only cost its columns).
+single_thread() {
+  local dir=$OUT/$1 code=0
+  [ -f "$dir/input.pcd" ] && [ -f "$dir/reference" ] || return 0
+  rm -rf "$dir/threads1"
+  record_commit "$dir/threads1.commit.txt"
+  timeout "$TIMEOUT" "$bin/pcl_simplex_compare" "$dir/input.pcd" -reference "$(cat "$dir/reference")" \
+    -out "$dir/threads1" -methods simplex,poisson,gp3 -depth 8 -samples 2000 -threads 1 -runs "$RUNS" -no_png \
+    > "$dir/threads1.log" 2>&1 || code=$?
+  echo "  one thread: exit $code"
+  if [ $code != 0 ] && [ $code != 2 ]; then
+    echo "one-thread timing: exit code $code (see $dir/threads1.log)" >> "$dir/steps.txt"
+  fi
+}
+
+if [ "${SINGLE_THREAD_ONLY:-0}" = 1 ]; then
+  for name in $SUITE; do
+    echo "== $name (one thread)"
+    sed -i '/^one-thread timing:/d' "$OUT/$name/steps.txt" 2> /dev/null || true
+    single_thread "$name"
+  done
+  TABLE_ONLY=1
+fi
+
 [ "${TABLE_ONLY:-0}" = 1 ] || for name in $SUITE; do
   dir=$OUT/$name
   echo "== $name"
   rm -rf "$dir" "$RESULTS/suite_$name.png" # nothing of an earlier run stands beside this one's
   mkdir -p "$dir"
   : > "$dir/steps.txt" # one "step: status" line per step that did not succeed
-  # The commit measured, and the tracked files that differ from it (none for a clean measurement).
-  { git rev-parse --short HEAD; git diff --name-only HEAD -- | paste -sd' ' | sed 's/^./(uncommitted: &/; s/.$/&)/'; } \
-    2> /dev/null | paste -sd' ' | sed 's/ *$//' > "$dir/commit.txt" || true
+  record_commit "$dir/commit.txt"
   if ! prepare "$name" "$dir" > "$dir/prepare.log" 2>&1; then
     echo "input: preparation failed (see $dir/prepare.log)" | tee -a "$dir/steps.txt"
     continue
@@ -152,6 +188,7 @@ PY
       rm -f "$RESULTS/suite_$name.png"
     fi
   fi
+  if [ "$SINGLE_THREAD" = 1 ]; then single_thread "$name"; fi
 done
 
 # shellcheck disable=SC2086 # the inputs are words

@@ -94,24 +94,26 @@ def main():
     out, results, names = sys.argv[1], sys.argv[2], sys.argv[3:]
     summary = ["| input | points | reference | input to reference, mean | Chamfer-L1 pcl_simplex / Poisson / GP3 "
                "| HD95 pcl_simplex / Poisson / GP3 | Chamfer-L1 ratio simplex / Poisson | time ratio simplex / Poisson "
-               "(wall, median) | CPU time ratio simplex / Poisson |",
-               "|---|--:|---|--:|---|---|--:|--:|--:|"]
+               "(wall, median) | CPU time ratio simplex / Poisson | one thread: CPU time ratio simplex / Poisson |",
+               "|---|--:|---|--:|---|---|--:|--:|--:|--:|"]
     full = ["| input | method | status | Chamfer-L1 | HD95 | normal consistency | vertices | watertight "
             "| boundary edges | non-manifold edges | self-intersecting pairs | genus (components) | time s (median) "
-            "| time s (fastest) | CPU s | peak MB |",
-            "|---|---|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|"]
+            "| time s (fastest) | CPU s | peak MB | one thread: time s / CPU s |",
+            "|---|---|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|"]
     pictures, descriptions, notes, runs, commits, comparisons, samples = [], [], [], set(), set(), [], set()
     spread = []  # (slowest / fastest run, input, method)
+    single_runs = set()
     for name in names:
         d = os.path.join(out, name)
         if not os.path.isdir(d) or name not in INPUTS:
             continue
         label, source, reference = INPUTS[name]
         descriptions.append("- **%s**: %s; reference %s." % (label, source, reference))
-        try:
-            commits.add(open(os.path.join(d, "commit.txt")).read().strip())
-        except OSError:
-            pass
+        for f, what in (("commit.txt", "%s"), ("threads1.commit.txt", "%s (one-thread timing)")):
+            try:
+                commits.add(what % open(os.path.join(d, f)).read().strip())
+            except OSError:
+                pass
         steps = []
         try:
             steps = [s.strip() for s in open(os.path.join(d, "steps.txt")) if s.strip()]
@@ -128,20 +130,25 @@ def main():
         ref = load_json(os.path.join(d, "reference.json"))
         ref_text, ref_dist = reference_cell(ref)
         points = (ref or {}).get("count")
-        rows = {}
+        rows, single = {}, {}
         try:
             rows = {r["method"]: r for r in csv.DictReader(open(os.path.join(d, "results.csv")))}
         except OSError:
             pass
+        try:
+            single = {r["method"]: r for r in csv.DictReader(open(os.path.join(d, "threads1", "results.csv")))
+                      if r.get("status") == "ok"}
+        except OSError:
+            pass
         if not rows:
             why = steps[0] if steps else "not run"
-            full.append("| %s | (all) | %s |%s" % (label, why.replace("|", "/"), " - |" * 13))
-            summary.append("| %s | %s | %s | %s |%s" % (label, count_cell(points), ref_text, ref_dist, " - |" * 5))
+            full.append("| %s | (all) | %s |%s" % (label, why.replace("|", "/"), " - |" * 14))
+            summary.append("| %s | %s | %s | %s |%s" % (label, count_cell(points), ref_text, ref_dist, " - |" * 6))
             continue
         for m, mlabel in METHODS:
             r = rows.get(m)
             if r is None:
-                full.append("| %s | %s | not run |%s" % (label, mlabel, " - |" * 13))
+                full.append("| %s | %s | not run |%s" % (label, mlabel, " - |" * 14))
                 continue
             ok = r.get("status") == "ok"
             runs.add(r.get("runs", "1"))
@@ -153,13 +160,17 @@ def main():
             fastest, slowest = num(js.get("seconds_min")), num(js.get("seconds_max"))
             if ok and fastest and slowest and num(r.get("runs")) and num(r.get("runs")) > 1:
                 spread.append((slowest / fastest, label, mlabel))
-            full.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            one = single.get(m)
+            if one:
+                single_runs.add(one.get("runs", "1"))
+            one_cell = "%s / %s" % (one.get("time_s") or "-", one.get("cpu_s") or "-") if one else "-"
+            full.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 label, mlabel, status.replace("|", "/"), milli(r.get("chamfer_l1")), milli(r.get("hd95")),
                 r.get("normal_consistency") or "-", r.get("vertices") or "-", r.get("watertight") or "-",
                 r.get("boundary_edges") or "-", r.get("nonmanifold_edges") or "-",
                 r.get("self_intersecting_pairs") or "-", genus_cell(r), r.get("time_s") or "-",
                 "%.2f" % fastest if ok and fastest is not None else "-", r.get("cpu_s") or "-",
-                "%.0f" % num(r["peak_mb"]) if num(r.get("peak_mb")) is not None else "-"))
+                "%.0f" % num(r["peak_mb"]) if num(r.get("peak_mb")) is not None else "-", one_cell))
             if m == "simplex" and "self-intersecting triangles" in note:
                 notes.append("- %s, pcl_simplex: %s" % (label, note.split("; ", 1)[1] if "; " in note else note))
 
@@ -167,18 +178,22 @@ def main():
             r = rows.get(m, {})
             return num(r.get(key)) if r.get("status") == "ok" else None
 
-        def ratio(key):
-            a, b = pick(key, "simplex"), pick(key, "poisson")
+        def ratio(key, table=None):
+            if table is None:
+                a, b = pick(key, "simplex"), pick(key, "poisson")
+            else:
+                a, b = (num(table.get(m, {}).get(key)) for m in ("simplex", "poisson"))
             return "%.2f" % (a / b) if a is not None and b else "-"
 
         if pick("chamfer_l1", "simplex") is not None and pick("chamfer_l1", "poisson"):
             comparisons.append((label, pick("chamfer_l1", "simplex"), pick("chamfer_l1", "poisson"),
                                 pick("time_s", "simplex"), pick("time_s", "poisson"),
-                                pick("cpu_s", "simplex"), pick("cpu_s", "poisson")))
+                                pick("cpu_s", "simplex"), pick("cpu_s", "poisson"), ratio("cpu_s", single)))
         three = lambda key: " / ".join(milli(pick(key, m)) if pick(key, m) is not None else "-" for m, _ in METHODS)
-        summary.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        summary.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             label, count_cell(points), ref_text, ref_dist,
-            three("chamfer_l1"), three("hd95"), ratio("chamfer_l1"), ratio("time_s"), ratio("cpu_s")))
+            three("chamfer_l1"), three("hd95"), ratio("chamfer_l1"), ratio("time_s"), ratio("cpu_s"),
+            ratio("cpu_s", single)))
         png = "suite_%s.png" % name
         if os.path.exists(os.path.join(results, png)):
             pictures.append((label, png))
@@ -186,7 +201,7 @@ def main():
     # Where pcl_simplex stands against Poisson, input by input (from the numbers above).
     if comparisons:
         text_cmp = ["## pcl_simplex against Poisson", ""]
-        for label, a, b, ta, tb, ca, cb in comparisons:
+        for label, a, b, ta, tb, ca, cb, one in comparisons:
             if a > b:
                 line = "- %s: pcl_simplex loses, Chamfer-L1 %.2f x Poisson's (%s against %s)" % (label, a / b, milli(a), milli(b))
             else:
@@ -195,6 +210,8 @@ def main():
                 line += "; wall time %.2f x Poisson's" % (ta / tb)
             if ca is not None and cb:
                 line += ", CPU time %.2f x" % (ca / cb)
+            if one != "-":
+                line += "; on one thread, CPU time %s x" % one
             text_cmp.append(line + ".")
         text_cmp.append("")
     else:
@@ -216,8 +233,12 @@ def main():
             "evaluator. Chamfer-L1 = mean of accuracy (output to reference) and completeness (reference to output); "
             "HD95 = 95th percentile of both directions. Vertices: referenced vertices of the output triangle mesh. "
             "Wall times: %s (and the fastest run), on a 2-core machine shared with other builds, so noisy%s; "
-            "CPU s is the CPU time of the method's threads (median), which other load changes less."
-            % (" / ".join(sorted(samples)) or "-", runs_text, spread_text),
+            "CPU s is the CPU time of the method's threads (median). Under load OpenMP threads spin while they "
+            "wait for a core, which inflates the CPU time of the 2-thread runs as well: the one-thread columns "
+            "(every method with -threads 1, %s, a second run of the compare tool) are the steadier measure of "
+            "the work each method does."
+            % (" / ".join(sorted(samples)) or "-", runs_text, spread_text,
+               "median of %s runs" % "/".join(sorted(single_runs)) if single_runs - {"1"} else "one run"),
             "", "## Summary", "", *summary, "", *text_cmp, "## Every method", "", *full, "",
             "GP3 runs with the compare tool's settings (search radius 2.5 x the mean nearest-neighbour spacing, "
             "mu 2.5, at most 100 neighbours): on uniformly random samples (every input but the bunny scans and the "
