@@ -240,7 +240,7 @@ readOff(const std::string& path, TriangleMesh& mesh, std::string& error)
   return true;
 }
 
-/** Little- or big-endian, or ASCII, number of a PLY scalar type. */
+/** How the data of a PLY file is stored. */
 enum class PlyFormat { Ascii, BinaryLittle, BinaryBig };
 
 struct PlyProperty
@@ -279,7 +279,8 @@ plyTypeSize(const std::string& t)
   return 0;
 }
 
-/** Reads the header of a PLY file; false (with error) if it is not one PCL-style code can use. */
+/** Reads the header of a PLY file (elements, their counts and properties, the data offset); false
+ * (with error) if it is not a PLY header or names an unknown type. */
 bool
 readPlyHeader(std::istream& in, PlyHeader& header, std::string& error)
 {
@@ -534,10 +535,9 @@ readByu(const std::string& path, TriangleMesh& mesh, std::string& error)
       return false;
     }
   std::vector<long long> poly;
-  long long polygons = 0, read = 0;
+  long long polygons = 0;
   long long idx = 0;
   while (polygons < np && in >> idx) {
-    ++read;
     const long long v = idx < 0 ? -idx : idx;
     if (v < 1 || v > nv) {
       error = "polygon " + std::to_string(polygons) + " has a vertex index out of range";
@@ -556,7 +556,6 @@ readByu(const std::string& path, TriangleMesh& mesh, std::string& error)
     error = "truncated: " + std::to_string(polygons) + " of " + std::to_string(np) + " polygons";
     return false;
   }
-  (void)read;
   return true;
 }
 
