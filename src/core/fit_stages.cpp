@@ -194,6 +194,22 @@ deform(FitContext& fit, const Run& run, int max_iterations)
   return true;
 }
 
+std::size_t
+openSheetGaps(FitContext& fit)
+{
+  const CleanupParams& c = fit.params.cleanup;
+  if (!(c.open_missing > 0.0 && fit.data.spacing > 0.0))
+    return 0;
+  // The sheet's vertices lie on the data; a face point farther than a quarter of an edge from it
+  // is over a gap or a depth step (the face's own sagitta is allowed for by facesAwayFromData).
+  const double max_distance = std::max(c.open_missing * fit.data.spacing, 0.25 * meanEdgeLength(fit.mesh));
+  const std::vector<std::uint8_t> away =
+    facesAwayFromData(fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region));
+  if (std::find(away.begin(), away.end(), std::uint8_t(1)) == away.end())
+    return 0;
+  return openZones(fit.mesh, away).holes;
+}
+
 void
 approach(FitContext& fit)
 {

@@ -56,6 +56,10 @@ struct FitContext
 /** Stage 0: set isolated points aside, choose k from the noise, index the points. */
 FitData prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
                     const ReconstructionInputs& inputs, ReconstructionResult& result, int threads);
+/** Before stage 1, for a sheet draped over the data (sheetOverPoints): open the zones whose face
+  * points are off the data, the sheet's spans over gaps and depth steps, so that the approach
+  * does not fold them onto the data beside them. \return the holes opened. */
+std::size_t openSheetGaps(FitContext& fit);
 /** Stage 1: the rigid approach (level 0, large D, no adaptation). */
 void approach(FitContext& fit);
 /** Stage 2: uniform 1-to-4 levels, rigidity and D falling, metrics adapting. */

@@ -79,4 +79,191 @@ planeOverPoints(const std::vector<Vec3>& points, int vertices)
   return patch;
 }
 
+namespace {
+
+/** Parametrisation of a sheet: point -> (u, v, height) and back. */
+struct SheetFrame
+{
+  bool sensor = false;
+  Vec3 origin{0, 0, 0}; ///< the viewpoint (Sensor) or the points' centre (Plane)
+  Vec3 e1{1, 0, 0}, e2{0, 1, 0}, axis{0, 0, 1}; ///< axis: optical axis (Sensor) or normal toward the viewpoint (Plane)
+
+  /** (u, v, height): image-plane coordinates and depth along axis (Sensor), or plane coordinates and
+   *  height along the normal (Plane). */
+  Vec3 coordinates(const Vec3& p) const
+  {
+    const Vec3 d = p - origin;
+    const double h = dot(d, axis);
+    if (sensor)
+      return {dot(d, e1) / h, dot(d, e2) / h, h};
+    return {dot(d, e1), dot(d, e2), h};
+  }
+  Vec3 point(double u, double v, double h) const
+  {
+    if (sensor)
+      return origin + h * (axis + u * e1 + v * e2);
+    return origin + u * e1 + v * e2 + h * axis;
+  }
+};
+
+/** The frame of points seen from viewpoint (see sheetOverPoints), with e1 x e2 toward the viewer. */
+SheetFrame
+sheetFrame(const std::vector<Vec3>& points, const PrincipalExtent& pe, const Vec3& viewpoint)
+{
+  SheetFrame f;
+  Vec3 mean{0, 0, 0};
+  bool seen = true;
+  for (const Vec3& p : points) {
+    const double l = norm(p - viewpoint);
+    if (!(l > 0.0)) {
+      seen = false;
+      break;
+    }
+    mean = mean + (1.0 / l) * (p - viewpoint);
+  }
+  const double ml = norm(mean);
+  if (seen && ml > 0.0) {
+    const Vec3 m = (1.0 / ml) * mean;
+    const double min_cos = std::cos(kMaxViewAngle);
+    for (const Vec3& p : points)
+      if (dot(p - viewpoint, m) < min_cos * norm(p - viewpoint)) {
+        seen = false;
+        break;
+      }
+    if (seen) {
+      f.sensor = true;
+      f.origin = viewpoint;
+      f.axis = m;
+      // e1 along the points' widest spread across the axis, e2 completing e1 x e2 = -axis.
+      Vec3 a = pe.axis[0] - dot(pe.axis[0], m) * m;
+      if (norm(a) < 1e-6)
+        a = pe.axis[1] - dot(pe.axis[1], m) * m;
+      f.e1 = (1.0 / norm(a)) * a;
+      f.e2 = cross(m, f.e1); // e1 x (m x e1) = m; so flip below
+      f.e2 = -f.e2;
+      return f;
+    }
+  }
+  f.origin = pe.centre;
+  f.e1 = pe.axis[0];
+  f.e2 = pe.axis[1];
+  f.axis = cross(f.e1, f.e2);
+  if (dot(f.axis, viewpoint - f.origin) < 0.0) {
+    f.e2 = -f.e2;
+    f.axis = -f.axis;
+  }
+  return f;
+}
+
+} // namespace
+
+SimplexMesh
+sheetOverPoints(const std::vector<Vec3>& points, int vertices, const Vec3& viewpoint, SheetView* view)
+{
+  const PrincipalExtent pe = principalExtent(points);
+  if (!(pe.extent[1] > 1e-9 * pe.extent[0]))
+    throw InvalidInputError("the points are collinear: they span no surface");
+  const SheetFrame frame = sheetFrame(points, pe, viewpoint);
+  if (view)
+    *view = frame.sensor ? SheetView::Sensor : SheetView::Plane;
+  std::vector<Vec3> uvh(points.size());
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    uvh[i] = frame.coordinates(points[i]);
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::min(lo[k], uvh[i][k]);
+      hi[k] = std::max(hi[k], uvh[i][k]);
+    }
+  }
+  const double width = 1.05 * (hi[0] - lo[0]), height = 1.05 * (hi[1] - lo[1]);
+  if (!(height > 1e-9 * width))
+    throw InvalidInputError("the points are collinear as seen from the viewpoint: they span no surface");
+  const double cells = std::max(1.0, vertices / 2.0);
+  const int nx = std::max(1, static_cast<int>(std::lround(std::sqrt(cells * width / height))));
+  const int ny = std::max(1, static_cast<int>(std::lround(cells / nx)));
+  SimplexMesh sheet = planePatch(width, height, nx, ny);
+  const double cu = 0.5 * (lo[0] + hi[0]), cv = 0.5 * (lo[1] + hi[1]);
+
+  // Points binned on a grid of the patch's cell size; a vertex's height is the median of the points
+  // within one cell of it (exact on a plane, and on a depth step it keeps one side instead of
+  // averaging across).
+  const double pitch = std::max(width / nx, height / ny);
+  const int bx = std::max(1, static_cast<int>(std::ceil(width / pitch))) + 1;
+  const int by = std::max(1, static_cast<int>(std::ceil(height / pitch))) + 1;
+  const double u0 = cu - 0.5 * width, v0 = cv - 0.5 * height;
+  auto binOf = [&](double u, double v, int& i, int& j) {
+    i = std::clamp(static_cast<int>(std::floor((u - u0) / pitch)), 0, bx - 1);
+    j = std::clamp(static_cast<int>(std::floor((v - v0) / pitch)), 0, by - 1);
+  };
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(bx) * by + 1, 0), order(points.size());
+  std::vector<std::uint32_t> bin(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    int i, j;
+    binOf(uvh[k].x, uvh[k].y, i, j);
+    bin[k] = static_cast<std::uint32_t>(j * bx + i);
+    ++start[bin[k] + 1];
+  }
+  for (std::size_t b = 1; b < start.size(); ++b)
+    start[b] += start[b - 1];
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < points.size(); ++k)
+      order[next[bin[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  VertexProperty<double> depth = sheet.addVertexProperty<double>("v:sheet_height", 0.0);
+  VertexProperty<std::uint8_t> known = sheet.addVertexProperty<std::uint8_t>("v:sheet_known", 0);
+  std::vector<double> near;
+  for (VertexId w : sheet.vertices()) {
+    const Vec3 q = sheet.position(w);
+    const double u = cu + q.x, v = cv + q.y;
+    int i, j;
+    binOf(u, v, i, j);
+    near.clear();
+    for (int jj = std::max(0, j - 1); jj <= std::min(by - 1, j + 1); ++jj)
+      for (int ii = std::max(0, i - 1); ii <= std::min(bx - 1, i + 1); ++ii) {
+        const std::size_t b = static_cast<std::size_t>(jj) * bx + ii;
+        for (std::uint32_t k = start[b]; k < start[b + 1]; ++k) {
+          const Vec3& c = uvh[order[k]];
+          if ((c.x - u) * (c.x - u) + (c.y - v) * (c.y - v) <= pitch * pitch)
+            near.push_back(c.z);
+        }
+      }
+    if (near.empty())
+      continue;
+    std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+    depth[w] = near[near.size() / 2];
+    known[w] = 1;
+  }
+  // Vertices without points: the mean of their known neighbours, front by front.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::pair<VertexId, double>> filled;
+    for (VertexId w : sheet.vertices()) {
+      if (known[w])
+        continue;
+      double sum = 0.0;
+      int n = 0;
+      for (VertexId x : sheet.neighbors(w))
+        if (known[x]) {
+          sum += depth[x];
+          ++n;
+        }
+      if (n > 0)
+        filled.emplace_back(w, sum / n);
+    }
+    for (const auto& [w, d] : filled) {
+      depth[w] = d;
+      known[w] = 1;
+      changed = true;
+    }
+  }
+  for (VertexId w : sheet.vertices()) {
+    const Vec3 q = sheet.position(w);
+    sheet.setPosition(w, frame.point(cu + q.x, cv + q.y, depth[w]));
+  }
+  sheet.removeVertexProperty(depth);
+  sheet.removeVertexProperty(known);
+  return sheet;
+}
+
 } // namespace pcl_simplex

@@ -113,6 +113,11 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
   };
   if (params.approach.start == InitialShape::Plane)
     return plane();
+  if (params.approach.start == InitialShape::Sheet) {
+    result.start = InitialShape::Sheet;
+    return sheetOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)), inputs.viewpoint,
+                           &result.sheet);
+  }
   if (params.approach.start == InitialShape::Envelope) {
     EnvelopeParams ep = params.approach.envelope;
     ep.vertices = std::max(20, std::min(ep.vertices, params.max_vertices / 2));
@@ -174,6 +179,8 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   result.vertex_budget = fit.budget;
   result.point_spacing = data.spacing;
 
+  if (result.start == InitialShape::Sheet)
+    detail::openSheetGaps(fit);
   detail::approach(fit);
   detail::uniformLevels(fit);
   detail::adaptAndRefine(fit, result);

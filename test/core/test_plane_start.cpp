@@ -78,3 +78,60 @@ TEST(PlaneStart, TooFewOrCollinearPointsAreRefused)
     line.push_back({0.1 * i, 0.0, 0.0});
   EXPECT_THROW(reconstructSurface(line, ReconstructionParams{}), InvalidInputError);
 }
+
+namespace {
+
+/** Depth (z) of the test scene seen by a camera at the origin looking along +z: a tilted wall
+ *  z = 2 + 0.3 x, and a box in front of it for x > 0.2 (z lower by 0.5): a depth step. */
+double
+sceneDepth(double u, double /*v*/)
+{
+  // Along the ray (u, v, 1): the wall gives z = 2 + 0.3 u z, i.e. z = 2 / (1 - 0.3 u).
+  const double wall = 2.0 / (1.0 - 0.3 * u);
+  return u > 0.2 ? wall - 0.5 : wall;
+}
+
+} // namespace
+
+TEST(PlaneStart, ASingleViewGetsASheetOverTheSensorsDirections)
+{
+  // A 120 x 120 range image of the scene; the sheet lies on it along the rays, faces the camera
+  // and does not cross itself, although the scene has a depth step.
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 120; ++i)
+    for (int j = 0; j < 120; ++j) {
+      const double u = -0.5 + i / 119.0, v = -0.4 + 0.8 * j / 119.0;
+      const double z = sceneDepth(u, v);
+      pts.push_back({u * z, v * z, z});
+    }
+  SheetView view = SheetView::Plane;
+  const SimplexMesh sheet = sheetOverPoints(pts, 1500, {0, 0, 0}, &view);
+  EXPECT_EQ(view, SheetView::Sensor);
+  EXPECT_TRUE(validate(sheet).ok());
+  EXPECT_NEAR(static_cast<double>(sheet.numVertices()), 1500.0, 150.0);
+  const double cell = 1.0 / std::sqrt(sheet.numVertices() / 2.0); // about one grid cell in u
+  std::size_t inner = 0, facing = 0;
+  for (VertexId w : sheet.vertices()) {
+    const Vec3 p = sheet.position(w);
+    ASSERT_GT(p.z, 0.0);
+    const double u = p.x / p.z, v = p.y / p.z;
+    // Away from the step (two cells) and the image border, the vertex is on the scene along its ray.
+    if (std::abs(u - 0.2) > 2 * cell && u > -0.5 + 2 * cell && u < 0.5 - 2 * cell && std::abs(v) < 0.4 - 2 * cell) {
+      ++inner;
+      EXPECT_NEAR(p.z, sceneDepth(u, v), 1e-2) << "u " << u << " v " << v;
+    }
+    if (!sheet.isBoundaryVertex(w) && dot(vertexGeometry(sheet, w).normal, Vec3{0, 0, 0} - p) > 0.0)
+      ++facing;
+  }
+  EXPECT_GT(inner, sheet.numVertices() / 2);
+  EXPECT_GT(facing, 9 * sheet.numVertices() / 10); // outward = toward the camera
+  const std::vector<std::uint8_t> crossing =
+    BvhIntersectionFinder(1).intersectingTriangles(toTriangleMesh(sheet, TriangulationMode::FaceFan));
+  EXPECT_EQ(std::count(crossing.begin(), crossing.end(), std::uint8_t(1)), 0);
+
+  // The same points seen from among them (the viewpoint at their centre): no cone of directions
+  // holds them, so the sheet is the principal-plane patch, facing that viewpoint.
+  const PrincipalExtent pe = principalExtent(pts);
+  sheetOverPoints(pts, 500, pe.centre, &view);
+  EXPECT_EQ(view, SheetView::Plane);
+}

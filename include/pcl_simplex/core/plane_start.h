@@ -32,4 +32,33 @@ PrincipalExtent principalExtent(const std::vector<Vec3>& points);
   * \throw InvalidInputError when the points are collinear (no plane) */
 SimplexMesh planeOverPoints(const std::vector<Vec3>& points, int vertices);
 
+/** \brief How sheetOverPoints() laid the sheet out. */
+enum class SheetView
+{
+  Sensor, ///< over the directions seen from the viewpoint (a single view: every ray meets the data once)
+  Plane   ///< over the principal plane (the viewpoint sees the points from the side, or from among them)
+};
+
+/** \brief An open initial mesh draped over the points, for data that encloses no volume.
+  *
+  * A flat patch over a single view of a scene (a table, a mug, a wall behind) crosses the scene
+  * wherever its depth changes, and the fit cannot undo those folds. A range image is a height field
+  * over the sensor's directions, so the sheet is laid out there: a triangle-grid patch over the
+  * gnomonic image plane of the viewpoint (the points' mean direction as optical axis), each vertex
+  * moved along its ray to the median depth of the points in its cell's neighbourhood. Cells without
+  * points take the mean depth of their vertex neighbours (repeated until every vertex has one), so
+  * the sheet spans gaps and depth steps, which the fit's end contours later open. When the
+  * viewpoint does not see the points within a cone of kMaxViewAngle half-angle (it lies among
+  * them, e.g. a flat cloud through the origin), the sheet is the principal-plane patch of
+  * planeOverPoints() with the same median heights along its normal. The sheet faces the viewpoint.
+  * \param[out] view how it was laid out (optional)
+  * \throw InvalidInputError when the points are collinear (no plane) */
+SimplexMesh sheetOverPoints(const std::vector<Vec3>& points, int vertices, const Vec3& viewpoint,
+                            SheetView* view = nullptr);
+
+/** \brief Widest half-angle (radians) of the cone of view directions for which sheetOverPoints()
+  *  lays the sheet over the sensor's directions: 75 degrees, beyond which the gnomonic image plane
+  *  stretches a cell's footprint by more than 1 / cos^2 = 15 x. */
+constexpr double kMaxViewAngle = 75.0 * 3.14159265358979323846 / 180.0;
+
 } // namespace pcl_simplex

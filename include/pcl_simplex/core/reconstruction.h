@@ -29,6 +29,7 @@
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/envelope.h>
+#include <pcl_simplex/core/plane_start.h>
 #include <pcl_simplex/core/simplex_mesh.h>
 #include <pcl_simplex/core/untangle.h>
 
@@ -83,7 +84,9 @@ enum class InitialShape
   Envelope, ///< the envelope of the data (envelope.h), with its genus; a plane patch when the data
             ///< encloses no volume (a single view, a flat object)
   Sphere,   ///< a geodesic sphere enclosing the data (genus 0)
-  Plane     ///< a plane patch over the data (plane_start.h), open
+  Plane,    ///< a plane patch over the data (plane_start.h, planeOverPoints), open
+  Sheet     ///< an open sheet draped over the data as the viewpoint sees it (sheetOverPoints), its
+            ///< spans over gaps and depth steps opened before the fit
 };
 
 /** \brief Stage 1: the rigid approach from the initial mesh. */
@@ -231,6 +234,9 @@ struct ReconstructionInputs
   /** \brief Crossing-triangle search for the clean-up's untangle() (nullptr: the core's
     *  BvhIntersectionFinder; CleanupParams::untangle_passes = 0 turns untangling off). */
   const IntersectionFinder* intersections = nullptr;
+  /** \brief Where the sensor was, in the points' frame (PCL's sensor_origin_; the origin for clouds
+    *  in the camera's frame): an open start is laid out over the directions it sees. */
+  Vec3 viewpoint{0, 0, 0};
 };
 
 /** \brief Result of reconstructSurface(). */
@@ -259,6 +265,8 @@ struct ReconstructionResult
   UntangleReport untangled;  ///< self-intersections before and after untangle()
   /** \brief The initial shape used (a sphere when the envelope failed or was not asked for). */
   InitialShape start = InitialShape::Sphere;
+  /** \brief With InitialShape::Sheet: how the sheet was laid out. */
+  SheetView sheet = SheetView::Plane;
   /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
   Envelope envelope;
 };
