@@ -15,6 +15,14 @@
  * output. Non-finite points are skipped; indices set with setIndices are respected. The search
  * method set with setSearchMethod is used; otherwise a pcl::search::KdTree (KdTreeFLANN), even on
  * organized clouds.
+ *
+ * The output vertices are of the input's point type: each takes the fields of its nearest input
+ * point (colour, intensity, label, ...), its own position and, for types with a normal, the
+ * mesh's outward normal. The class follows PCL's template method: reconstruct() (the base's, behind
+ * a guard for a missing input cloud) calls performReconstruction(), which runs the fit.
+ *
+ * Precompiled for PCL_SIMPLEX_POINT_TYPES; other point types need PCL_NO_PRECOMPILE defined before
+ * including this header.
  */
 #pragma once
 
@@ -25,6 +33,12 @@
 
 #include <functional>
 #include <memory>
+
+/** Point types pcl::SimplexMeshReconstruction is precompiled for (a Boost.PP sequence, as PCL's
+ *  PCL_XYZ_POINT_TYPES). */
+#define PCL_SIMPLEX_POINT_TYPES                                                                            \
+  (pcl::PointXYZ)(pcl::PointXYZI)(pcl::PointXYZRGB)(pcl::PointXYZRGBA)(pcl::PointNormal)(pcl::PointXYZRGBNormal)( \
+      pcl::PointXYZINormal)
 
 namespace pcl {
 
@@ -46,7 +60,8 @@ public:
   SimplexMeshReconstruction() { this->check_tree_ = false; }
   ~SimplexMeshReconstruction() override = default;
 
-  /** \brief Reconstruct a triangle (or, with setOutputPolygons, a simplex-polygon) mesh. */
+  /** \brief Reconstruct a triangle (or, with setOutputPolygons, a simplex-polygon) mesh whose
+    *  vertex cloud has PointInT's fields. */
   void reconstruct(pcl::PolygonMesh& output) override;
   /** \brief Reconstruct into a cloud of the mesh's vertices and its polygons. */
   void reconstruct(pcl::PointCloud<PointInT>& points, std::vector<pcl::Vertices>& polygons) override;
@@ -161,12 +176,16 @@ protected:
   using SurfaceReconstruction<PointInT>::tree_;
 
   std::string getClassName() const override { return "SimplexMeshReconstruction"; }
-  /** \brief Fits the mesh; on failure prints PCL_ERROR and returns false. */
+  /** \brief Fits the mesh to the finite points among indices_; on failure prints PCL_ERROR and
+    *  returns false. */
   bool fit();
-  /** \brief Input guards, initCompute, fit, deinitCompute. */
-  bool guardedFit();
+  /** \brief The fit (called by the base's reconstruct() between initCompute and deinitCompute);
+    *  an empty output when it fails. */
   void performReconstruction(pcl::PolygonMesh& output) override;
   void performReconstruction(pcl::PointCloud<PointInT>& points, std::vector<pcl::Vertices>& polygons) override;
+  /** \brief The output mesh's vertices as PointInT: positions from the mesh, the other fields from
+    *  the nearest input point, normals (for types that have them) from the mesh's faces. */
+  void outputVertices(const pcl::PolygonMesh& mesh, pcl::PointCloud<PointInT>& vertices) const;
 
 private:
   pcl_simplex::ReconstructionParams params_;
@@ -175,6 +194,8 @@ private:
   std::shared_ptr<const pcl_simplex::ClosestPointQuery> query_;
   ProgressCallback progress_;
   pcl_simplex::ReconstructionResult result_;
+  /** Finite input points the last fit used (indices into input_). */
+  pcl::IndicesPtr finite_;
 };
 
 } // namespace pcl

@@ -1,10 +1,8 @@
-// Explicit instantiations of pcl::SimplexMeshReconstruction for the common point types.
+// Explicit instantiations of pcl::SimplexMeshReconstruction for PCL_SIMPLEX_POINT_TYPES.
 #include <pcl_simplex/impl/simplex_mesh_reconstruction.hpp>
 
+#include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
 
-template class pcl::SimplexMeshReconstruction<pcl::PointXYZ>;
-template class pcl::SimplexMeshReconstruction<pcl::PointXYZI>;
-template class pcl::SimplexMeshReconstruction<pcl::PointXYZRGB>;
-template class pcl::SimplexMeshReconstruction<pcl::PointNormal>;
-template class pcl::SimplexMeshReconstruction<pcl::PointXYZRGBNormal>;
+#define PCL_INSTANTIATE_SimplexMeshReconstruction(T) template class pcl::SimplexMeshReconstruction<T>;
+PCL_INSTANTIATE(SimplexMeshReconstruction, PCL_SIMPLEX_POINT_TYPES)

@@ -403,3 +403,116 @@ TEST(SimplexMeshReconstruction, DocumentedDefaultsAreTheCoresDefaults)
   for (const auto& [setter, value] : documented)
     EXPECT_TRUE(actual.count(setter)) << setter << " documents a default (" << value << ") this test does not check";
 }
+
+TEST(SimplexMeshReconstruction, OutputVerticesCarryTheNearestInputPointsColourAndIntensity)
+{
+  // Red above the equator, blue below; alpha 200. Every output vertex takes the colour of its
+  // nearest input point, so a vertex clearly above (below) the equator is red (blue).
+  auto cloud = sphereCloud<pcl::PointXYZRGBA>(2000, 1.0f);
+  for (auto& p : *cloud) {
+    p.r = p.z > 0.f ? 255 : 0;
+    p.g = 0;
+    p.b = p.z > 0.f ? 0 : 255;
+    p.a = 200;
+  }
+  pcl::SimplexMeshReconstruction<pcl::PointXYZRGBA> s; // links without PCL_NO_PRECOMPILE
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  bool has_rgba = false;
+  for (const auto& f : mesh.cloud.fields)
+    has_rgba = has_rgba || f.name == "rgba";
+  EXPECT_TRUE(has_rgba);
+  pcl::PointCloud<pcl::PointXYZRGBA> v;
+  pcl::fromPCLPointCloud2(mesh.cloud, v);
+  const auto& sm = s.getSimplexMesh();
+  ASSERT_EQ(v.size(), sm.numVertices() + sm.numFaces());
+  int above = 0, below = 0;
+  for (const auto& p : v) {
+    EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), 1.0, 0.03); // its own position
+    EXPECT_EQ(p.a, 200);
+    if (p.z > 0.15f) {
+      ++above;
+      EXPECT_EQ(p.r, 255);
+      EXPECT_EQ(p.b, 0);
+    }
+    else if (p.z < -0.15f) {
+      ++below;
+      EXPECT_EQ(p.r, 0);
+      EXPECT_EQ(p.b, 255);
+    }
+  }
+  EXPECT_GT(above, 100);
+  EXPECT_GT(below, 100);
+
+  // Intensity = x of the point: a vertex's intensity is its nearest point's x, within the
+  // nearest-point distance (less than 0.15 on 2,000 points over the unit sphere).
+  auto xyzi = sphereCloud<pcl::PointXYZI>(2000, 1.0f);
+  for (auto& p : *xyzi)
+    p.intensity = p.x;
+  pcl::SimplexMeshReconstruction<pcl::PointXYZI> si;
+  fastParameters(si);
+  si.setInputCloud(xyzi);
+  pcl::PointCloud<pcl::PointXYZI> points;
+  std::vector<pcl::Vertices> polygons;
+  si.reconstruct(points, polygons);
+  ASSERT_FALSE(points.empty());
+  ASSERT_FALSE(polygons.empty());
+  for (const auto& p : points)
+    EXPECT_NEAR(p.intensity, p.x, 0.15);
+}
+
+TEST(SimplexMeshReconstruction, OutputNormalsAreTheMeshsOutwardNormals)
+{
+  // Input normals all +x (wrong almost everywhere): the output's come from the mesh, so on a
+  // sphere they are radial and point outward.
+  auto cloud = sphereCloud<pcl::PointXYZINormal>(2000, 1.0f);
+  for (auto& p : *cloud) {
+    p.normal_x = 1.f;
+    p.normal_y = p.normal_z = 0.f;
+  }
+  pcl::SimplexMeshReconstruction<pcl::PointXYZINormal> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  for (bool polygons : {false, true}) {
+    s.setOutputPolygons(polygons);
+    pcl::PolygonMesh mesh;
+    s.reconstruct(mesh);
+    ASSERT_FALSE(mesh.polygons.empty());
+    pcl::PointCloud<pcl::PointXYZINormal> v;
+    pcl::fromPCLPointCloud2(mesh.cloud, v);
+    double worst = 1.0;
+    for (const auto& p : v) {
+      const Eigen::Vector3f radial = p.getVector3fMap().normalized();
+      EXPECT_NEAR(p.getNormalVector3fMap().norm(), 1.0, 1e-5);
+      worst = std::min(worst, static_cast<double>(radial.dot(p.getNormalVector3fMap())));
+    }
+    EXPECT_GT(worst, 0.95) << (polygons ? "polygons" : "triangles");
+  }
+}
+
+TEST(SimplexMeshReconstruction, ReconstructsThroughPclsBaseInterface)
+{
+  // Used as a pcl::PCLSurfaceBase, as a pipeline holding any reconstructor would.
+  auto cloud = sphereCloud<pcl::PointXYZRGBNormal>(1500, 1.0f);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZRGBNormal> s;
+  fastParameters(s);
+  pcl::PCLSurfaceBase<pcl::PointXYZRGBNormal>& base = s;
+  pcl::PolygonMesh mesh;
+  base.reconstruct(mesh); // no input: an error, an empty mesh, no crash
+  EXPECT_TRUE(mesh.polygons.empty());
+  EXPECT_TRUE(mesh.cloud.data.empty());
+  base.setInputCloud(cloud);
+  base.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  const pcl_simplex::TriangleMesh t = pcl_simplex::toTriangleMesh(mesh);
+  EXPECT_TRUE(pcl_simplex::checkTriangleMesh(t).isClosedManifold());
+  EXPECT_EQ(t.points.size(), s.getSimplexMesh().numVertices() + s.getSimplexMesh().numFaces());
+  // A failing fit after a good one leaves nothing of the input or of the previous mesh.
+  s.setAlpha(-1.0);
+  base.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+  EXPECT_TRUE(mesh.cloud.data.empty());
+}

@@ -12,6 +12,7 @@
 #include <pcl/search/kdtree.h>
 
 #include <cmath>
+#include <type_traits>
 
 namespace pcl {
 
@@ -39,10 +40,11 @@ SimplexMeshReconstruction<PointInT>::fit()
   }
   // Finite points among the user's indices (initCompute() has set indices_, to all points when
   // the user set none).
-  pcl::IndicesPtr finite(new pcl::Indices);
+  finite_.reset(new pcl::Indices);
+  pcl::Indices& finite = *finite_;
   std::vector<pcl_simplex::Vec3> points;
   const std::size_t n = indices_->size();
-  finite->reserve(n);
+  finite.reserve(n);
   points.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
     const pcl::index_t i = (*indices_)[k];
@@ -51,7 +53,7 @@ SimplexMeshReconstruction<PointInT>::fit()
     const PointInT& p = (*input_)[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       continue;
-    finite->push_back(i);
+    finite.push_back(i);
     points.push_back({p.x, p.y, p.z});
   }
   if (points.size() < pcl_simplex::kMinFitPoints) {
@@ -66,6 +68,7 @@ SimplexMeshReconstruction<PointInT>::fit()
     // batches, also for organized clouds.
     pcl_simplex::ReconstructionInputs inputs;
     inputs.initial = initial_.get();
+    inputs.viewpoint = {input_->sensor_origin_[0], input_->sensor_origin_[1], input_->sensor_origin_[2]};
     std::unique_ptr<pcl_simplex::ClosestPointQuery> search_query;
     if (query_) {
       if (query_->size() != points.size())
@@ -74,7 +77,7 @@ SimplexMeshReconstruction<PointInT>::fit()
       inputs.query = query_.get();
     }
     else if (tree_) {
-      tree_->setInputCloud(input_, finite);
+      tree_->setInputCloud(input_, finite_);
       search_query = std::make_unique<pcl_simplex::SearchClosestPoint<PointInT>>(tree_, input_, points.size());
       inputs.query = search_query.get();
     }
@@ -97,33 +100,16 @@ SimplexMeshReconstruction<PointInT>::fit()
 }
 
 template <typename PointInT>
-bool
-SimplexMeshReconstruction<PointInT>::guardedFit()
-{
-  // PCL 1.13's base reconstruct() dereferences input_ before any check; guard it here.
-  if (!input_) {
-    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
-    return false;
-  }
-  if (!this->initCompute()) {
-    PCL_ERROR("[pcl::%s::reconstruct] Invalid input cloud or indices.\n", getClassName().c_str());
-    return false;
-  }
-  const bool ok = fit();
-  this->deinitCompute();
-  return ok;
-}
-
-template <typename PointInT>
 void
 SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PolygonMesh& output)
 {
-  output.polygons.clear();
-  output.cloud = pcl::PCLPointCloud2();
-  if (input_)
-    output.header = input_->header;
-  if (guardedFit())
-    performReconstruction(output);
+  output = pcl::PolygonMesh();
+  // PCL 1.13's SurfaceReconstruction::reconstruct() reads input_->header before any check.
+  if (!input_) {
+    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
+    return;
+  }
+  SurfaceReconstruction<PointInT>::reconstruct(output);
 }
 
 template <typename PointInT>
@@ -132,17 +118,28 @@ SimplexMeshReconstruction<PointInT>::reconstruct(pcl::PointCloud<PointInT>& poin
 {
   points.clear();
   polygons.clear();
-  if (input_)
-    points.header = input_->header;
-  if (guardedFit())
-    performReconstruction(points, polygons);
+  if (!input_) {
+    PCL_ERROR("[pcl::%s::reconstruct] No input cloud given (setInputCloud).\n", getClassName().c_str());
+    return;
+  }
+  SurfaceReconstruction<PointInT>::reconstruct(points, polygons);
 }
 
 template <typename PointInT>
 void
 SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& output)
 {
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, output);
+  // The base has copied the input cloud into output.cloud; the output is the mesh's or nothing.
+  output.cloud = pcl::PCLPointCloud2();
+  output.polygons.clear();
+  if (!fit())
+    return;
+  pcl::PolygonMesh mesh;
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
+  pcl::PointCloud<PointInT> vertices;
+  outputVertices(mesh, vertices);
+  pcl::toPCLPointCloud2(vertices, output.cloud);
+  output.polygons = std::move(mesh.polygons);
 }
 
 template <typename PointInT>
@@ -150,21 +147,72 @@ void
 SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<PointInT>& points,
                                                            std::vector<pcl::Vertices>& polygons)
 {
+  points.clear();
+  polygons.clear();
+  if (!fit())
+    return;
   pcl::PolygonMesh mesh;
   pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
+  outputVertices(mesh, points);
+  polygons = std::move(mesh.polygons);
+}
+
+template <typename PointInT>
+void
+SimplexMeshReconstruction<PointInT>::outputVertices(const pcl::PolygonMesh& mesh,
+                                                    pcl::PointCloud<PointInT>& vertices) const
+{
   pcl::PointCloud<pcl::PointXYZ> xyz;
   pcl::fromPCLPointCloud2(mesh.cloud, xyz);
-  points.resize(xyz.size());
-  for (std::size_t i = 0; i < xyz.size(); ++i) {
-    points[i] = PointInT();
-    points[i].x = xyz[i].x;
-    points[i].y = xyz[i].y;
-    points[i].z = xyz[i].z;
+  const std::size_t n = xyz.size();
+  vertices.resize(n);
+  if constexpr (std::is_same<PointInT, pcl::PointXYZ>::value) {
+    for (std::size_t i = 0; i < n; ++i)
+      vertices[i] = xyz[i];
   }
-  points.width = static_cast<std::uint32_t>(xyz.size());
-  points.height = 1;
-  points.is_dense = true;
-  polygons = std::move(mesh.polygons);
+  else {
+    // Every field but the position from the nearest finite input point.
+    pcl::search::KdTree<PointInT> nearest(false);
+    nearest.setInputCloud(input_, finite_);
+    pcl::Indices index(1);
+    std::vector<float> sq(1);
+    for (std::size_t i = 0; i < n; ++i) {
+      PointInT q;
+      q.x = xyz[i].x;
+      q.y = xyz[i].y;
+      q.z = xyz[i].z;
+      vertices[i] = nearest.nearestKSearch(q, 1, index, sq) == 1 ? (*input_)[index[0]] : PointInT();
+      vertices[i].x = q.x;
+      vertices[i].y = q.y;
+      vertices[i].z = q.z;
+    }
+    if constexpr (pcl::traits::has_normal_v<PointInT>) {
+      // Area-weighted normals of the (consistently outward-oriented) faces, by Newell's formula
+      // so that simplex polygons count as well as triangles.
+      std::vector<Eigen::Vector3d> normal(n, Eigen::Vector3d::Zero());
+      for (const pcl::Vertices& poly : mesh.polygons) {
+        Eigen::Vector3d area = Eigen::Vector3d::Zero();
+        const std::size_t m = poly.vertices.size();
+        for (std::size_t k = 0; k < m; ++k) {
+          const Eigen::Vector3d a = xyz[poly.vertices[k]].getVector3fMap().template cast<double>();
+          const Eigen::Vector3d b = xyz[poly.vertices[(k + 1) % m]].getVector3fMap().template cast<double>();
+          area += a.cross(b);
+        }
+        for (const pcl::index_t v : poly.vertices)
+          normal[v] += area;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const double len = normal[i].norm();
+        const Eigen::Vector3d u = len > 0.0 ? Eigen::Vector3d(normal[i] / len) : Eigen::Vector3d::Zero();
+        vertices[i].normal_x = static_cast<float>(u.x());
+        vertices[i].normal_y = static_cast<float>(u.y());
+        vertices[i].normal_z = static_cast<float>(u.z());
+      }
+    }
+  }
+  vertices.width = static_cast<std::uint32_t>(n);
+  vertices.height = 1;
+  vertices.is_dense = true;
 }
 
 } // namespace pcl
