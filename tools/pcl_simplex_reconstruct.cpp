@@ -11,6 +11,7 @@
 
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
+#include <pcl/common/io.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>
 
@@ -23,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 using namespace pcl::console;
 using pcl_simplex::tools::OptionTable;
@@ -105,9 +107,10 @@ makeOptions(Settings& s)
     .integer("-sor", s.sor, Range::closed(0, 1000), "K",
              "drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n1 standard deviation), 0 = off")
     .integer("-threads", p.threads, Range::closed(0, 1024), "T", "OpenMP threads, 0 = all cores")
-    .text("-start", s.start, "envelope|sphere",
-          "initial mesh: the envelope of the data (its genus; a sphere when the data encloses\n"
-          "no volume) or a sphere of -vertices vertices")
+    .text("-start", s.start, "envelope|sphere|sheet",
+          "initial mesh: the envelope of the data (its genus; a plane patch when the data\n"
+          "encloses no volume), a sphere of -vertices vertices, or an open sheet draped over\n"
+          "the points as the file's VIEWPOINT sees them (single views)")
     .integer("-envelope_resolution", p.approach.envelope.resolution, Range::closed(16, 1024), "N",
              "voxels along the diagonal of the envelope's grid (holes narrower than about\n"
              "2 voxels are closed)")
@@ -132,94 +135,108 @@ makeOptions(Settings& s)
 
 } // namespace
 
-int
-main(int argc, char** argv)
+/** What main() has settled before the fit. */
+struct Run
 {
-  Settings s;
-  OptionTable table = makeOptions(s);
-  std::vector<std::string> positional;
-  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, positional); code >= 0)
-    return code;
-  print_info("Reconstruct a surface with a deformable simplex mesh. For more information, use: %s -h\n", argv[0]);
-  const std::string input = positional[0], output = positional[1];
-  const std::string out_ext = pcl_simplex::tools::extension(output);
-  if (out_ext != ".ply" && out_ext != ".vtk" && out_ext != ".obj") {
-    print_error("Output must be .ply, .vtk or .obj, got '%s'\n", output.c_str());
-    return kExitError;
+  Settings& s;
+  const std::string& input;
+  const std::string& output;
+  const pcl_simplex::SimplexMesh& initial_mesh;
+  TicToc& total;
+};
+
+/** The field called name (or, if absent, alt) of blob, or nullptr. */
+const pcl::PCLPointField*
+findField(const pcl::PCLPointCloud2& blob, const std::string& name, const std::string& alt = "")
+{
+  for (const auto& f : blob.fields)
+    if (f.name == name || (!alt.empty() && f.name == alt))
+      return &f;
+  return nullptr;
+}
+
+/** Byte address of point i's field f. */
+const std::uint8_t*
+fieldOf(const pcl::PCLPointCloud2& blob, std::size_t i, const pcl::PCLPointField& f)
+{
+  return blob.data.data() + (i / blob.width) * blob.row_step + (i % blob.width) * blob.point_step + f.offset;
+}
+
+/** The input points with their colour (PCL's packed rgb or rgba, 4 bytes) or intensity (any
+ *  numeric type); positions from xyz, read from coordinates of any numeric type. */
+template <typename PointT>
+typename pcl::PointCloud<PointT>::Ptr
+withFields(const pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& xyz)
+{
+  typename pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+  cloud->resize(xyz.size());
+  cloud->width = xyz.width;
+  cloud->height = xyz.height;
+  cloud->is_dense = xyz.is_dense;
+  cloud->sensor_origin_ = xyz.sensor_origin_;
+  cloud->sensor_orientation_ = xyz.sensor_orientation_;
+  const pcl::PCLPointField* colour = findField(blob, "rgba", "rgb");
+  const pcl::PCLPointField* intensity = findField(blob, "intensity");
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    PointT& q = (*cloud)[i];
+    q.x = xyz[i].x;
+    q.y = xyz[i].y;
+    q.z = xyz[i].z;
+    if constexpr (pcl::traits::has_color_v<PointT>) {
+      std::uint32_t packed = 0;
+      if (colour && pcl::getFieldSize(colour->datatype) == 4)
+        std::memcpy(&packed, fieldOf(blob, i, *colour), 4);
+      if (colour && colour->name == "rgb")
+        packed |= 0xff000000u; // rgb has no alpha: opaque
+      q.rgba = packed;
+    }
+    if constexpr (pcl::traits::has_intensity_v<PointT>) {
+      double value = 0.0;
+      if (intensity) {
+        const std::uint8_t* at = fieldOf(blob, i, *intensity);
+        switch (intensity->datatype) {
+        case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, at, 4); value = v; break; }
+        case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, at, 8); value = v; break; }
+        case pcl::PCLPointField::UINT8: value = *at; break;
+        case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, at, 2); value = v; break; }
+        case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, at, 4); value = v; break; }
+        case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, at, 2); value = v; break; }
+        case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, at, 4); value = v; break; }
+        default: break;
+        }
+      }
+      q.intensity = static_cast<float>(value);
+    }
   }
-  std::string error;
-  if (!pcl_simplex::tools::checkOutputFile(output, {input, s.init}, error)) {
-    print_error("%s\n", error.c_str());
-    return kExitError;
-  }
+  return cloud;
+}
+
+/** Outlier removal, the fit, the output and its report; the exit code. xyz holds the positions of
+ *  cloud (the organized closest-point query is built on them). */
+template <typename PointT>
+int
+fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::PointCloud<pcl::PointXYZ>::Ptr xyz)
+{
+  Settings& s = run.s;
+  const std::string& output = run.output;
+  const pcl_simplex::SimplexMesh& initial_mesh = run.initial_mesh;
+  TicToc& total = run.total;
   pcl_simplex::ReconstructionParams& p = s.params;
-  if (s.start != "envelope" && s.start != "sphere") {
-    print_error("-start %s: expected envelope or sphere\n", s.start.c_str());
-    return kExitError;
-  }
-  p.approach.start = s.start == "sphere" ? pcl_simplex::InitialShape::Sphere : pcl_simplex::InitialShape::Envelope;
-  if (p.levels.min_rigidity > p.approach.rigidity && !table.given("-min_rigidity"))
-    p.levels.min_rigidity = p.approach.rigidity;
-  try {
-    p.validate();
-  } catch (const std::exception& e) {
-    print_error("Invalid parameter: %s\n", e.what());
-    return kExitError;
-  }
-  if (s.polygons && out_ext == ".obj")
-    print_warn("-polygons: the simplex faces are not planar; OBJ readers that triangulate them (Open3D) may read "
-               "0 triangles from %s (.ply keeps them)\n", output.c_str());
-
-  // The vertex budget is an upper bound: an initial mesh above it is refused before any work.
-  pcl_simplex::SimplexMesh initial_mesh;
-  if (!s.init.empty()) {
-    pcl::PolygonMesh init_mesh;
-    if (!pcl_simplex::tools::loadMesh(s.init, init_mesh))
-      return kExitError;
-    try {
-      initial_mesh = pcl_simplex::simplexMeshFromPolygonMesh(init_mesh);
-    } catch (const std::exception& e) {
-      print_error("Cannot start from %s: %s\n", s.init.c_str(), e.what());
-      return kExitError;
-    }
-    if (initial_mesh.numVertices() > static_cast<std::size_t>(p.max_vertices)) {
-      print_error("-init %s: its %zu triangles give a simplex mesh of %zu vertices, more than -max_vertices %d "
-                  "(raise -max_vertices or start from a coarser mesh)\n",
-                  s.init.c_str(), init_mesh.polygons.size(), initial_mesh.numVertices(), p.max_vertices);
-      return kExitError;
-    }
-    if (table.given("-vertices"))
-      print_warn("-vertices is ignored with -init (the initial mesh is %s)\n", s.init.c_str());
-  }
-  else if (pcl_simplex::sphereVertexCount(p.approach.initial_vertices) > p.max_vertices) {
-    const long n = std::lround(std::sqrt(pcl_simplex::sphereVertexCount(p.approach.initial_vertices) / 20.0));
-    const long largest = static_cast<long>(std::floor(std::sqrt(p.max_vertices / 20.0))); // >= 1: max >= 20
-    print_error("-vertices %d gives an initial sphere of %ld vertices (20 x %ld^2), more than -max_vertices %d "
-                "(use -vertices %ld or less, or raise -max_vertices)\n",
-                p.approach.initial_vertices, 20 * n * n, n, p.max_vertices, 20 * largest * largest);
-    return kExitError;
-  }
-
-  TicToc total;
-  total.tic();
-  print_highlight("Loading ");
-  print_value("%s\n", input.c_str());
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  if (!pcl_simplex::tools::loadPointXYZ(input, *cloud))
-    return kExitError;
-  print_info("  %zu points\n", cloud->size());
   if (s.sor > 0) {
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+    pcl::StatisticalOutlierRemoval<PointT> filter;
     filter.setInputCloud(cloud);
     filter.setMeanK(s.sor);
     filter.setStddevMulThresh(1.0);
-    pcl::PointCloud<pcl::PointXYZ>::Ptr kept(new pcl::PointCloud<pcl::PointXYZ>);
+    typename pcl::PointCloud<PointT>::Ptr kept(new pcl::PointCloud<PointT>);
     filter.filter(*kept);
     print_info("  statistical outlier removal (k = %d): %zu points kept\n", s.sor, kept->size());
+    kept->sensor_origin_ = cloud->sensor_origin_;
     cloud = kept;
+    xyz.reset(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::copyPointCloud(*kept, *xyz);
   }
 
-  pcl::SimplexMeshReconstruction<pcl::PointXYZ> simplex;
+  pcl::SimplexMeshReconstruction<PointT> simplex;
   simplex.setParameters(p);
   simplex.setOutputPolygons(s.polygons);
   if (!s.init.empty())
@@ -229,10 +246,10 @@ main(int argc, char** argv)
   // Organized input from a pinhole range camera: O(1) closest point by projection onto the image
   // (paper §3.3), with the kd-tree as fallback for far queries. Other organized clouds (e.g. the
   // Stanford range grids, which no pinhole model fits) keep the kd-tree.
-  if (cloud->isOrganized()) {
+  if (xyz->isOrganized()) {
     try {
       pcl_simplex::io::PinholeFit fit;
-      auto organized = pcl_simplex::io::makePinholeClosestPoint(*cloud, {}, &fit);
+      auto organized = pcl_simplex::io::makePinholeClosestPoint(*xyz, {}, &fit);
       if (organized) {
         organized->setFallback(std::make_shared<pcl_simplex::FlannClosestPoint>(organized->validPoints()));
         print_info("  organized %u x %u cloud: pinhole projection fits, O(1) closest point\n", cloud->width,
@@ -301,6 +318,14 @@ main(int argc, char** argv)
   if (r.start == pcl_simplex::InitialShape::Envelope)
     print_info("  started from the envelope of the data: genus %ld, %zu components (voxel %g, closing radius %d)\n",
                r.envelope.genus, r.envelope.components, r.envelope.voxel, r.envelope.closing_radius);
+  else if (r.start == pcl_simplex::InitialShape::Sheet)
+    print_info("  started from an open sheet draped over the data %s\n",
+               r.sheet == pcl_simplex::SheetView::Sensor ? "along the rays from the viewpoint"
+                                                         : "along the normal of its principal plane");
+  else if (r.start == pcl_simplex::InitialShape::Plane)
+    print_info("  started from a plane patch over the data%s%s\n",
+               p.approach.start == pcl_simplex::InitialShape::Envelope ? ": " : "",
+               p.approach.start == pcl_simplex::InitialShape::Envelope ? r.envelope.reason.c_str() : "");
   else if (p.approach.start == pcl_simplex::InitialShape::Envelope && s.init.empty())
     print_info("  started from a sphere: %s\n", r.envelope.reason.c_str());
   if (p.data.neighbors == 0)
@@ -331,4 +356,104 @@ main(int argc, char** argv)
     return kExitIntersections;
   }
   return kExitOk;
+}
+
+int
+main(int argc, char** argv)
+{
+  Settings s;
+  OptionTable table = makeOptions(s);
+  std::vector<std::string> positional;
+  if (const int code = pcl_simplex::tools::parseArguments(table, argc, argv, positional); code >= 0)
+    return code;
+  print_info("Reconstruct a surface with a deformable simplex mesh. For more information, use: %s -h\n", argv[0]);
+  const std::string input = positional[0], output = positional[1];
+  const std::string out_ext = pcl_simplex::tools::extension(output);
+  if (out_ext != ".ply" && out_ext != ".vtk" && out_ext != ".obj") {
+    print_error("Output must be .ply, .vtk or .obj, got '%s'\n", output.c_str());
+    return kExitError;
+  }
+  std::string error;
+  if (!pcl_simplex::tools::checkOutputFile(output, {input, s.init}, error)) {
+    print_error("%s\n", error.c_str());
+    return kExitError;
+  }
+  pcl_simplex::ReconstructionParams& p = s.params;
+  if (s.start != "envelope" && s.start != "sphere" && s.start != "sheet") {
+    print_error("-start %s: expected envelope, sphere or sheet\n", s.start.c_str());
+    return kExitError;
+  }
+  p.approach.start = s.start == "sphere"  ? pcl_simplex::InitialShape::Sphere
+                     : s.start == "sheet" ? pcl_simplex::InitialShape::Sheet
+                                          : pcl_simplex::InitialShape::Envelope;
+  if (p.levels.min_rigidity > p.approach.rigidity && !table.given("-min_rigidity"))
+    p.levels.min_rigidity = p.approach.rigidity;
+  try {
+    p.validate();
+  } catch (const std::exception& e) {
+    print_error("Invalid parameter: %s\n", e.what());
+    return kExitError;
+  }
+  if (s.polygons && out_ext == ".obj")
+    print_warn("-polygons: the simplex faces are not planar; OBJ readers that triangulate them (Open3D) may read "
+               "0 triangles from %s (.ply keeps them)\n", output.c_str());
+
+  // The vertex budget is an upper bound: an initial mesh above it is refused before any work.
+  pcl_simplex::SimplexMesh initial_mesh;
+  if (!s.init.empty()) {
+    pcl::PolygonMesh init_mesh;
+    if (!pcl_simplex::tools::loadMesh(s.init, init_mesh))
+      return kExitError;
+    try {
+      initial_mesh = pcl_simplex::simplexMeshFromPolygonMesh(init_mesh);
+    } catch (const std::exception& e) {
+      print_error("Cannot start from %s: %s\n", s.init.c_str(), e.what());
+      return kExitError;
+    }
+    if (initial_mesh.numVertices() > static_cast<std::size_t>(p.max_vertices)) {
+      print_error("-init %s: its %zu triangles give a simplex mesh of %zu vertices, more than -max_vertices %d "
+                  "(raise -max_vertices or start from a coarser mesh)\n",
+                  s.init.c_str(), init_mesh.polygons.size(), initial_mesh.numVertices(), p.max_vertices);
+      return kExitError;
+    }
+    if (table.given("-vertices"))
+      print_warn("-vertices is ignored with -init (the initial mesh is %s)\n", s.init.c_str());
+  }
+  else if (pcl_simplex::sphereVertexCount(p.approach.initial_vertices) > p.max_vertices) {
+    const long n = std::lround(std::sqrt(pcl_simplex::sphereVertexCount(p.approach.initial_vertices) / 20.0));
+    const long largest = static_cast<long>(std::floor(std::sqrt(p.max_vertices / 20.0))); // >= 1: max >= 20
+    print_error("-vertices %d gives an initial sphere of %ld vertices (20 x %ld^2), more than -max_vertices %d "
+                "(use -vertices %ld or less, or raise -max_vertices)\n",
+                p.approach.initial_vertices, 20 * n * n, n, p.max_vertices, 20 * largest * largest);
+    return kExitError;
+  }
+
+  TicToc total;
+  total.tic();
+  print_highlight("Loading ");
+  print_value("%s\n", input.c_str());
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  std::string load_error;
+  Eigen::Vector4f viewpoint = Eigen::Vector4f::Zero();
+  if (!pcl_simplex::tools::loadCloud(input, blob, &viewpoint))
+    return kExitError;
+  if (!pcl_simplex::tools::toPointXYZ(blob, *xyz, load_error)) {
+    print_error("Cannot read the points of %s: %s\n", input.c_str(), load_error.c_str());
+    return kExitError;
+  }
+  xyz->sensor_origin_ = viewpoint; // the file's VIEWPOINT: an open start is laid out as it sees the points
+  print_info("  %zu points\n", xyz->size());
+  // The output vertices take the colour (as rgb: PCL writes it to PLY and VTK; alpha is dropped) or
+  // the intensity of their nearest input point.
+  const Run run{s, input, output, initial_mesh, total};
+  if (findField(blob, "rgba", "rgb")) {
+    print_info("  colour carried to the output vertices\n");
+    return fitAndSave<pcl::PointXYZRGB>(run, withFields<pcl::PointXYZRGB>(blob, *xyz), xyz);
+  }
+  if (findField(blob, "intensity")) {
+    print_info("  intensity carried to the output vertices\n");
+    return fitAndSave<pcl::PointXYZI>(run, withFields<pcl::PointXYZI>(blob, *xyz), xyz);
+  }
+  return fitAndSave<pcl::PointXYZ>(run, xyz, xyz);
 }

@@ -250,3 +250,56 @@ TEST_F(ReconstructTool, ReconstructsTheBundledSample)
   EXPECT_EQ(readAll(path("bunny.ply")).substr(0, 4), "ply\n");
   EXPECT_TRUE(leftovers({"bunny.ply"}).empty()); // no temporary file
 }
+
+TEST_F(ReconstructTool, ColourOfTheInputIsCarriedToTheOutputVertices)
+{
+  // An ASCII PCD with x y z rgba: red above the equator, blue below. The PLY written has colour
+  // properties, and its vertices clearly above (below) the equator are red (blue).
+  const auto points = pcl_simplex::test::spherePoints(2000);
+  {
+    std::ofstream out(path("rgba.pcd"));
+    out << "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH " << points.size()
+        << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points.size() << "\nDATA ascii\n";
+    for (const auto& p : points)
+      out << p[0] << " " << p[1] << " " << p[2] << " " << (p[2] > 0 ? 0xffff0000u : 0xff0000ffu) << "\n";
+  }
+  const ToolRun r = run(quote(path("rgba.pcd")) + " " + quote(path("o.vtk")) + kQuick + " -allow_intersections");
+  ASSERT_EQ(r.code, 0) << r.log;
+  EXPECT_CONTAINS(r.log, "colour carried");
+  // PCL's VTK writer: POINTS, then POINT_DATA with COLOR_SCALARS rgb 3 (floats in [0, 1]).
+  std::ifstream in(path("o.vtk"));
+  std::string word;
+  std::vector<std::array<double, 3>> xyz, rgb;
+  while (in >> word) {
+    if (word == "POINTS") {
+      std::size_t n = 0;
+      in >> n >> word;
+      xyz.resize(n);
+      for (auto& p : xyz)
+        in >> p[0] >> p[1] >> p[2];
+    }
+    if (word == "COLOR_SCALARS") {
+      in >> word >> word; // name, 3
+      rgb.resize(xyz.size());
+      for (auto& c : rgb)
+        in >> c[0] >> c[1] >> c[2];
+    }
+  }
+  ASSERT_GT(xyz.size(), 100u);
+  ASSERT_EQ(rgb.size(), xyz.size()) << "no colour in the output";
+  int red = 0, blue = 0;
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    if (xyz[i][2] > 0.15) {
+      EXPECT_NEAR(rgb[i][0], 1.0, 1e-3);
+      EXPECT_NEAR(rgb[i][2], 0.0, 1e-3);
+      ++red;
+    }
+    else if (xyz[i][2] < -0.15) {
+      EXPECT_NEAR(rgb[i][0], 0.0, 1e-3);
+      EXPECT_NEAR(rgb[i][2], 1.0, 1e-3);
+      ++blue;
+    }
+  }
+  EXPECT_GT(red, 100);
+  EXPECT_GT(blue, 100);
+}
