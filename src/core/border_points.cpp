@@ -19,9 +19,7 @@ findBorderPoints(const std::vector<Vec3>& points, int k, double ratio, int threa
   std::vector<std::uint8_t> border(points.size(), 0);
   if (points.size() <= static_cast<std::size_t>(k))
     return border;
-  for (const Vec3& p : points)
-    if (!isFinite(p))
-      throw InvalidInputError("border points: data point is not finite");
+  requireFinitePoints(points, "border points");
   namespace bgi = boost::geometry::index;
   const detail::PointRTree tree = detail::buildPointRTree(points);
   const long n = static_cast<long>(points.size());

@@ -18,9 +18,7 @@ medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples)
 {
   if (points.size() < 2)
     return 0.0;
-  for (const Vec3& p : points)
-    if (!isFinite(p))
-      throw InvalidInputError("medianPointSpacing: data point is not finite");
+  requireFinitePoints(points, "medianPointSpacing");
   namespace bgi = boost::geometry::index;
   const detail::PointRTree tree = detail::buildPointRTree(points);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, max_samples));

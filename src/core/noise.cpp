@@ -39,9 +39,7 @@ estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_sampl
     throw InvalidInputError("noise ratio: max samples = 0, expected at least 1");
   if (points.size() <= static_cast<std::size_t>(k))
     return 0.0;
-  for (const Vec3& p : points)
-    if (!isFinite(p))
-      throw InvalidInputError("noise ratio: data point is not finite");
+  requireFinitePoints(points, "noise ratio");
   namespace bgi = boost::geometry::index;
   const detail::PointRTree tree = detail::buildPointRTree(points);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / max_samples);

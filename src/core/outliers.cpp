@@ -25,9 +25,7 @@ findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor, int th
   std::vector<std::uint8_t> isolated(points.size(), 0);
   if (points.size() <= static_cast<std::size_t>(k))
     return isolated;
-  for (const Vec3& p : points)
-    if (!isFinite(p))
-      throw InvalidInputError("isolated points: data point is not finite");
+  requireFinitePoints(points, "isolated points");
   namespace bgi = boost::geometry::index;
   const detail::PointRTree tree = detail::buildPointRTree(points);
   const long n = static_cast<long>(points.size());

@@ -27,6 +27,17 @@ public:
   using std::invalid_argument::invalid_argument;
 };
 
+/** \brief Throw InvalidInputError("<what>: data point is not finite") unless every point is finite
+  *  (points: a range of Vec3, checked with isFinite). */
+template <typename Points>
+void
+requireFinitePoints(const Points& points, const std::string& what)
+{
+  for (const auto& p : points)
+    if (!isFinite(p))
+      throw InvalidInputError(what + ": data point is not finite");
+}
+
 /** \brief Misuse of a topology API (dead element, violated precondition). */
 class TopologyError : public std::logic_error
 {
