@@ -143,16 +143,57 @@ deformationParams(const FitContext& fit, const Run& run)
   return dp;
 }
 
-bool
-deform(FitContext& fit, const Run& run, int max_iterations)
+namespace {
+
+/** A Deformer of the fit's mesh set up for run: its parameters, data, image and thread tuner. */
+void
+configureDeformer(Deformer& deformer, const FitContext& fit, const Run& run)
 {
-  SolverState::of(fit.mesh).stop(); // a run starts at rest and keeps the adapted metrics
-  Deformer deformer(fit.mesh);
   deformer.setParams(deformationParams(fit, run));
   deformer.setData(fit.data.query);
   deformer.setNormalLineData(fit.normal_line);
   deformer.setDataPoints(&fit.data.points);
   deformer.setThreadTuner(&fit.tuner);
+}
+
+/** Reports a step to the progress callback (if any); false, with fit.cancelled set, when it cancels. */
+bool
+reportStep(FitContext& fit, const Run& run, const StepReport& r, double displacement)
+{
+  if (!fit.progress)
+    return true;
+  ProgressInfo info;
+  info.iteration = fit.iterations;
+  info.level = run.level;
+  info.levels = fit.levels;
+  info.stage = run.stage;
+  info.vertices = fit.mesh.numVertices();
+  info.residual = r.mean_data_distance;
+  info.displacement = displacement;
+  if (fit.progress(info))
+    return true;
+  fit.cancelled = true;
+  return false;
+}
+
+/** untangle() with the clean-up's passes and the given finder, else the core's BVH one. */
+UntangleReport
+untangleMesh(FitContext& fit, const IntersectionFinder* intersections)
+{
+  const BvhIntersectionFinder bvh(fit.threads());
+  UntangleParams up;
+  up.passes = fit.params.cleanup.untangle_passes;
+  return untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
+}
+
+} // namespace
+
+bool
+deform(FitContext& fit, const Run& run, int max_iterations)
+{
+  SolverState::of(fit.mesh).stop(); // a run starts at rest and keeps the adapted metrics
+  Deformer deformer(fit.mesh);
+  configureDeformer(deformer, fit, run);
   const AdaptationParams& adapt = fit.params.adaptation;
   const bool adapting = run.adaptive && adapt.gamma > 0.0;
   const int min_iterations = adapting ? std::min(max_iterations, kAdaptationCycles * adapt.every) : 0;
@@ -167,20 +208,8 @@ deform(FitContext& fit, const Run& run, int max_iterations)
     fit.max_distance = r.max_data_distance;
     const double rel = r.mean_edge_length > 0 ? r.mean_displacement / r.mean_edge_length : 0.0;
     calm = rel < fit.params.dynamics.convergence ? calm + 1 : 0;
-    if (fit.progress) {
-      ProgressInfo info;
-      info.iteration = fit.iterations;
-      info.level = run.level;
-      info.levels = fit.levels;
-      info.stage = run.stage;
-      info.vertices = fit.mesh.numVertices();
-      info.residual = r.mean_data_distance;
-      info.displacement = rel;
-      if (!fit.progress(info)) {
-        fit.cancelled = true;
-        return false;
-      }
-    }
+    if (!reportStep(fit, run, r, rel))
+      return false;
     const double before = residuals[it % kResidualWindow];
     residuals[it % kResidualWindow] = r.mean_data_distance;
     if (it < min_iterations)
@@ -299,12 +328,8 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
   if (fit.cancelled)
     return;
   const CleanupParams& c = fit.params.cleanup;
-  if (c.untangle_passes > 0) {
-    const BvhIntersectionFinder bvh(fit.threads());
-    UntangleParams up;
-    up.passes = c.untangle_passes;
-    result.untangled = untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
-  }
+  if (c.untangle_passes > 0)
+    result.untangled = untangleMesh(fit, intersections);
   if (c.open_missing > 0.0 && fit.data.spacing > 0.0) {
     const double max_distance = c.open_missing * fit.data.spacing;
     const std::vector<std::uint8_t> away = facesAwayFromData(
@@ -336,33 +361,16 @@ fitContours(FitContext& fit, const IntersectionFinder* intersections, Reconstruc
   run.stage = 5;
   SolverState::of(fit.mesh).stop();
   Deformer deformer(fit.mesh);
-  deformer.setParams(deformationParams(fit, run));
-  deformer.setData(fit.data.query);
-  deformer.setNormalLineData(fit.normal_line);
-  deformer.setDataPoints(&fit.data.points);
+  configureDeformer(deformer, fit, run);
   deformer.setBorderData(border_query.get());
-  deformer.setThreadTuner(&fit.tuner);
   for (int it = 0; it < fit.params.cleanup.contour_iterations && !fit.cancelled; ++it) {
     const StepReport r = deformer.step();
     ++fit.iterations;
-    if (fit.progress) {
-      ProgressInfo info;
-      info.iteration = fit.iterations;
-      info.level = run.level;
-      info.levels = fit.levels;
-      info.stage = run.stage;
-      info.vertices = fit.mesh.numVertices();
-      info.residual = r.mean_data_distance;
-      if (!fit.progress(info))
-        fit.cancelled = true;
-    }
+    reportStep(fit, run, r, 0.0);
   }
   // The contours moved: smooth away any crossing they made.
   if (fit.params.cleanup.untangle_passes > 0) {
-    const BvhIntersectionFinder bvh(fit.threads());
-    UntangleParams up;
-    up.passes = fit.params.cleanup.untangle_passes;
-    const UntangleReport again = untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
+    const UntangleReport again = untangleMesh(fit, intersections);
     result.untangled.final_triangles = again.final_triangles;
     result.untangled.passes += again.passes;
     result.untangled.initial_triangles = std::max(result.untangled.initial_triangles, again.initial_triangles);
