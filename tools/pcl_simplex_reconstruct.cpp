@@ -6,6 +6,7 @@
 
 #include <pcl_simplex/core/triangulation.h>
 #include <pcl_simplex/core/bvh_intersection_finder.h>
+#include <pcl_simplex/eval/mesh_loading.h>
 #include <pcl_simplex/mesh_conversion.h>
 #include <pcl_simplex/simplex_mesh_reconstruction.h>
 
@@ -191,20 +192,7 @@ withFields(const pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>
       q.rgba = packed;
     }
     if constexpr (pcl::traits::has_intensity_v<PointT>) {
-      double value = 0.0;
-      if (intensity) {
-        const std::uint8_t* at = fieldOf(blob, i, *intensity);
-        switch (intensity->datatype) {
-        case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, at, 4); value = v; break; }
-        case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, at, 8); value = v; break; }
-        case pcl::PCLPointField::UINT8: value = *at; break;
-        case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, at, 2); value = v; break; }
-        case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, at, 4); value = v; break; }
-        case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, at, 2); value = v; break; }
-        case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, at, 4); value = v; break; }
-        default: break;
-        }
-      }
+      const double value = intensity ? pcl_simplex::eval::readFieldNumber(fieldOf(blob, i, *intensity), intensity->datatype) : 0.0;
       q.intensity = static_cast<float>(value);
     }
   }

@@ -65,8 +65,11 @@ readable(const std::string& path)
   return in.good();
 }
 
+
+} // namespace
+
 double
-readNumber(const std::uint8_t* p, std::uint8_t type)
+readFieldNumber(const std::uint8_t* p, std::uint8_t type)
 {
   switch (type) {
   case pcl::PCLPointField::INT8: {
@@ -124,8 +127,6 @@ readNumber(const std::uint8_t* p, std::uint8_t type)
   }
 }
 
-} // namespace
-
 bool
 pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Vec3>& points, std::string* error)
 {
@@ -156,7 +157,7 @@ pointsFromCloud(const pcl::PCLPointCloud2& cloud, std::vector<Vec3>& points, std
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t* base = cloud.data.data() + (i / width) * cloud.row_step + (i % width) * cloud.point_step;
     for (int k = 0; k < 3; ++k)
-      points[i][k] = readNumber(base + fields[k]->offset, fields[k]->datatype);
+      points[i][k] = readFieldNumber(base + fields[k]->offset, fields[k]->datatype);
   }
   return true;
 }
@@ -194,6 +195,20 @@ fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh, MeshLo
 
 namespace {
 
+/** mesh = nv vertices read as "x y z" from in; false (with error) when the file ends before. */
+bool
+readAsciiVertices(std::istream& in, long long nv, TriangleMesh& mesh, std::string& error)
+{
+  mesh = TriangleMesh();
+  mesh.points.resize(static_cast<std::size_t>(nv));
+  for (auto& p : mesh.points)
+    if (!(in >> p.x >> p.y >> p.z)) {
+      error = "truncated: fewer than " + std::to_string(nv) + " vertices";
+      return false;
+    }
+  return true;
+}
+
 /** Object File Format (ASCII "OFF", the format of the shared topology references; neither PCL nor
   * VTK reads it): header, counts, vertices, then faces as "n i0 .. i(n-1)", fanned into triangles. */
 bool
@@ -212,13 +227,8 @@ readOff(const std::string& path, TriangleMesh& mesh, std::string& error)
     error = "unreadable vertex and face counts";
     return false;
   }
-  mesh = TriangleMesh();
-  mesh.points.resize(static_cast<std::size_t>(nv));
-  for (auto& p : mesh.points)
-    if (!(in >> p.x >> p.y >> p.z)) {
-      error = "truncated: fewer than " + std::to_string(nv) + " vertices";
-      return false;
-    }
+  if (!readAsciiVertices(in, nv, mesh, error))
+    return false;
   for (long f = 0; f < nf; ++f) {
     long n = 0;
     if (!(in >> n) || n < 3) {
@@ -390,7 +400,7 @@ readPlyValue(std::istream& in, PlyFormat format, const std::string& t, double& v
     type = pcl::PCLPointField::UINT32;
   else if (t == "float" || t == "float32")
     type = pcl::PCLPointField::FLOAT32;
-  value = readNumber(bytes, type); // little-endian host (x86, arm64)
+  value = readFieldNumber(bytes, type); // little-endian host (x86, arm64)
   return true;
 }
 
@@ -418,7 +428,7 @@ appendStrip(const std::vector<long long>& strip, std::vector<std::array<std::uin
 }
 
 /** A PLY file whose faces are (also) given as "element tristrips" with a "vertex_indices" list
- * (the shared Igea statue: one strip of 373,830 indices). PCL's and VTK's PLY readers ignore that
+ * (often one long strip for the whole mesh). PCL's and VTK's PLY readers ignore that
  * element. Reads vertex x, y, z, the triangles of "face" lists (fanned) and of the strips. */
 bool
 readPlyWithStrips(const std::string& path, TriangleMesh& mesh, std::string& error)
@@ -509,7 +519,7 @@ readPlyWithStrips(const std::string& path, TriangleMesh& mesh, std::string& erro
   return true;
 }
 
-/** Movie.BYU (VTK's fran.g): "nparts nverts npolys nedges", nparts "first last" pairs, 3 x nverts
+/** Movie.BYU: "nparts nverts npolys nedges", nparts "first last" pairs, 3 x nverts
  * coordinates, then the polygons as 1-based vertex indices, the last one of each negated; fanned. */
 bool
 readByu(const std::string& path, TriangleMesh& mesh, std::string& error)
@@ -527,13 +537,8 @@ readByu(const std::string& path, TriangleMesh& mesh, std::string& error)
       return false;
     }
   }
-  mesh = TriangleMesh();
-  mesh.points.resize(static_cast<std::size_t>(nv));
-  for (auto& p : mesh.points)
-    if (!(in >> p.x >> p.y >> p.z)) {
-      error = "truncated: fewer than " + std::to_string(nv) + " vertices";
-      return false;
-    }
+  if (!readAsciiVertices(in, nv, mesh, error))
+    return false;
   std::vector<long long> poly;
   long long polygons = 0;
   long long idx = 0;

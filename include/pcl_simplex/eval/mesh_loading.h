@@ -7,6 +7,7 @@
 
 #include <pcl_simplex/core/triangle_mesh.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct MeshLoadInfo
   std::size_t merged_vertices = 0;      ///< duplicates merged by weldDuplicateVertices()
 };
 
+/** \brief The number at p of a PCLPointField datatype (INT8 ... FLOAT64; NaN for an unknown type). */
+double readFieldNumber(const std::uint8_t* p, std::uint8_t datatype);
+
 /** \brief x, y, z of every point of a PCLPointCloud2 (any numeric field type, exact for
  * float32/float64). \return false (with error) when a coordinate field is missing. */
 bool
@@ -41,9 +45,9 @@ fromPolygonMesh(const pcl::PolygonMesh& polygon_mesh, TriangleMesh& mesh,
 
 /** \brief Load a .ply (PCL's PLY reader, VTK as fallback), .obj (PCL's reader, which keeps a
  * "nan" coordinate so that it is refused), .off (ASCII Object File Format, read here: neither PCL
- * nor VTK reads it), .vtk or .stl (VTK readers), .g or .byu (ASCII Movie.BYU, read here, e.g.
- * VTK's fran.g) mesh; non-finite vertices are refused. A .ply whose header declares a
- * "tristrips" element (ASCII or binary, e.g. the shared igea.ply), which PCL's and VTK's readers
+ * nor VTK reads it), .vtk or .stl (VTK readers), .g or .byu (ASCII Movie.BYU, read here, the
+ * format of some of VTK's example meshes) mesh; non-finite vertices are refused. A .ply whose header
+ * declares a "tristrips" element (ASCII or binary), which PCL's and VTK's readers
  * ignore, is read here: strips restart at a negative index, every other triangle of a strip is
  * flipped to keep one orientation, triangles with a repeated index are dropped.
  * \param[in] weld merge vertices with identical coordinates (needed for unwelded formats such as
