@@ -43,6 +43,20 @@ principalExtent(const std::vector<Vec3>& points)
   return out;
 }
 
+namespace {
+
+/** Cells of a width x height triangle-grid patch of about `vertices` vertices (nx x ny cells have
+ *  about 2 nx ny vertices), the cells about square. */
+void
+patchCells(double width, double height, int vertices, int& nx, int& ny)
+{
+  const double cells = std::max(1.0, vertices / 2.0);
+  nx = std::max(1, static_cast<int>(std::lround(std::sqrt(cells * width / height))));
+  ny = std::max(1, static_cast<int>(std::lround(cells / nx)));
+}
+
+} // namespace
+
 SimplexMesh
 planeOverPoints(const std::vector<Vec3>& points, int vertices)
 {
@@ -58,10 +72,8 @@ planeOverPoints(const std::vector<Vec3>& points, int vertices)
       hi[k] = std::max(hi[k], t);
     }
   const double width = 1.05 * pe.extent[0], height = 1.05 * pe.extent[1];
-  // A patch of nx x ny triangle-grid cells has about 2 nx ny vertices; cells about square.
-  const double cells = std::max(1.0, vertices / 2.0);
-  const int nx = std::max(1, static_cast<int>(std::lround(std::sqrt(cells * width / height))));
-  const int ny = std::max(1, static_cast<int>(std::lround(cells / nx)));
+  int nx = 1, ny = 1;
+  patchCells(width, height, vertices, nx, ny);
   SimplexMesh patch = planePatch(width, height, nx, ny);
   const Vec3 origin = pe.centre + 0.5 * (lo[0] + hi[0]) * pe.axis[0] + 0.5 * (lo[1] + hi[1]) * pe.axis[1];
   // The patch's normal is +z: map x, y, z to the first axis, the second and their cross product,
@@ -139,8 +151,7 @@ sheetFrame(const std::vector<Vec3>& points, const PrincipalExtent& pe, const Vec
       if (norm(a) < 1e-6)
         a = pe.axis[1] - dot(pe.axis[1], m) * m;
       f.e1 = (1.0 / norm(a)) * a;
-      f.e2 = cross(m, f.e1); // e1 x (m x e1) = m; so flip below
-      f.e2 = -f.e2;
+      f.e2 = cross(f.e1, m); // e1 x (e1 x m) = -m: the sheet faces the viewpoint
       return f;
     }
   }
@@ -178,9 +189,8 @@ sheetOverPoints(const std::vector<Vec3>& points, int vertices, const Vec3& viewp
   const double width = 1.05 * (hi[0] - lo[0]), height = 1.05 * (hi[1] - lo[1]);
   if (!(height > 1e-9 * width))
     throw InvalidInputError("the points are collinear as seen from the viewpoint: they span no surface");
-  const double cells = std::max(1.0, vertices / 2.0);
-  const int nx = std::max(1, static_cast<int>(std::lround(std::sqrt(cells * width / height))));
-  const int ny = std::max(1, static_cast<int>(std::lround(cells / nx)));
+  int nx = 1, ny = 1;
+  patchCells(width, height, vertices, nx, ny);
   SimplexMesh sheet = planePatch(width, height, nx, ny);
   const double cu = 0.5 * (lo[0] + hi[0]), cv = 0.5 * (lo[1] + hi[1]);
 
