@@ -321,8 +321,8 @@ faceRefinementCriterion(const SimplexMesh& mesh, const SimplexGeometry& geometry
   double dist_ratio = 0.0;
   if (D > 0.0 && std::isfinite(D) && !vertex_distance.empty()) {
     double dmax = -1.0;
-    for (VertexId v : mesh.faceVertices(f))
-      if (v.idx() < vertex_distance.size() && std::isfinite(vertex_distance[v.idx()]) && vertex_distance[v.idx()] >= 0.0)
+    for (DartId dv : mesh.faceCycle(f))
+      if (const VertexId v = SimplexMesh::vertexOf(dv); v.idx() < vertex_distance.size() && std::isfinite(vertex_distance[v.idx()]) && vertex_distance[v.idx()] >= 0.0)
         dmax = std::max(dmax, vertex_distance[v.idx()]);
     if (dmax >= 0.0)
       dist_ratio = std::min(dmax / D, w.max_distance_ratio);
@@ -436,7 +436,7 @@ equalizeFaceDegrees(SimplexMesh& mesh, const std::vector<FaceId>& faces, std::si
     for (FaceId f : set) {
       if (!mesh.isAlive(f) || mesh.isBoundary(f))
         continue;
-      for (DartId d : mesh.faceDarts(f)) {
+      for (DartId d : mesh.faceCycle(f)) {
         if (mesh.isBoundary(mesh.faceOf(mesh.twin(d))))
           continue;
         const int gain = exchangeDegreeGain(mesh, d);

@@ -22,6 +22,35 @@ edgeName(std::uint32_t a, std::uint32_t b)
   return "(" + std::to_string(a) + ", " + std::to_string(b) + ")";
 }
 
+/** Directed edge (a, b) -> dart, as a sorted array: one sort instead of a hash insertion per edge. */
+class DartOfEdge
+{
+public:
+  void reserve(std::size_t n) { entries_.reserve(n); }
+  void add(std::uint64_t key, std::uint32_t dart) { entries_.emplace_back(key, dart); }
+  /** Sort by key; returns a key entered twice, or kNoKey. */
+  std::uint64_t sortAndFindRepeat()
+  {
+    std::sort(entries_.begin(), entries_.end());
+    for (std::size_t i = 1; i < entries_.size(); ++i)
+      if (entries_[i].first == entries_[i - 1].first)
+        return entries_[i].first;
+    return kNoKey;
+  }
+  bool contains(std::uint64_t key) const { return find(key) != nullptr; }
+  /** The dart of key (after sortAndFindRepeat()), or null. */
+  const std::uint32_t* find(std::uint64_t key) const
+  {
+    const auto it = std::lower_bound(entries_.begin(), entries_.end(), std::make_pair(key, std::uint32_t(0)));
+    return it != entries_.end() && it->first == key ? &it->second : nullptr;
+  }
+  const std::vector<std::pair<std::uint64_t, std::uint32_t>>& entries() const { return entries_; }
+  static constexpr std::uint64_t kNoKey = ~std::uint64_t(0);
+
+private:
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> entries_;
+};
+
 void
 requirePositive(double value, const char* what)
 {
@@ -61,20 +90,20 @@ dualOfTriangles(const TriangleMesh& input, const DualOptions& options)
   }
 
   // Directed edges -> dart (3 t + i); edge i of t is (t[i], t[i+1]).
-  std::unordered_map<std::uint64_t, std::uint32_t> dart_of_edge;
+  DartOfEdge dart_of_edge;
   dart_of_edge.reserve(3 * tris.size());
   for (std::uint32_t t = 0; t < tris.size(); ++t)
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t a = tris[t][i], b = tris[t][(i + 1) % 3];
-      if (!dart_of_edge.emplace(edgeKey(a, b), 3 * t + static_cast<std::uint32_t>(i)).second) {
-        // Same direction twice: either > 2 triangles on the edge, or two with the same orientation.
-        const bool reverse_exists = dart_of_edge.count(edgeKey(b, a)) != 0;
-        throw InvalidInputError("dualOfTriangles: edge " + edgeName(a, b) + " is used twice in the same direction (" +
-                                (reverse_exists ? std::string("non-manifold edge: more than two triangles")
-                                                : std::string("inconsistent orientation of its two triangles")) +
-                                ")");
-      }
-    }
+    for (int i = 0; i < 3; ++i)
+      dart_of_edge.add(edgeKey(tris[t][i], tris[t][(i + 1) % 3]), 3 * t + static_cast<std::uint32_t>(i));
+  if (const std::uint64_t key = dart_of_edge.sortAndFindRepeat(); key != DartOfEdge::kNoKey) {
+    // Same direction twice: either > 2 triangles on the edge, or two with the same orientation.
+    const std::uint32_t a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
+    const bool reverse_exists = dart_of_edge.contains(edgeKey(b, a));
+    throw InvalidInputError("dualOfTriangles: edge " + edgeName(a, b) + " is used twice in the same direction (" +
+                            (reverse_exists ? std::string("non-manifold edge: more than two triangles")
+                                            : std::string("inconsistent orientation of its two triangles")) +
+                            ")");
+  }
 
   // Boundary edges: close every boundary loop with a fan around a new apex vertex (a hole).
   std::vector<std::uint32_t> hole_vertices = options.hole_vertices;
@@ -83,9 +112,9 @@ dualOfTriangles(const TriangleMesh& input, const DualOptions& options)
   {
     std::unordered_map<std::uint32_t, std::uint32_t> next_on_boundary; // a -> b for boundary edge (a, b)
     std::vector<std::uint64_t> boundary;
-    for (const auto& [key, dart] : dart_of_edge) {
+    for (const auto& [key, dart] : dart_of_edge.entries()) {
       const std::uint32_t a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
-      if (dart_of_edge.count(edgeKey(b, a)) == 0) {
+      if (!dart_of_edge.contains(edgeKey(b, a))) {
         if (!options.allow_boundary)
           throw InvalidInputError("dualOfTriangles: the triangle mesh is open (boundary edge " + edgeName(a, b) +
                                   "); expected a closed surface");
@@ -119,12 +148,15 @@ dualOfTriangles(const TriangleMesh& input, const DualOptions& options)
         const std::uint32_t t = static_cast<std::uint32_t>(tris.size());
         tris.push_back({w, u, apex});
         fan_position.push_back(0.5 * (points[u] + points[w]));
-        dart_of_edge.emplace(edgeKey(w, u), 3 * t);
-        dart_of_edge.emplace(edgeKey(u, apex), 3 * t + 1);
-        dart_of_edge.emplace(edgeKey(apex, w), 3 * t + 2);
+        dart_of_edge.add(edgeKey(w, u), 3 * t);
+        dart_of_edge.add(edgeKey(u, apex), 3 * t + 1);
+        dart_of_edge.add(edgeKey(apex, w), 3 * t + 2);
       }
     }
   }
+
+  const std::uint64_t repeated_fan_edge = dart_of_edge.sortAndFindRepeat();
+  PCL_SIMPLEX_CHECK(repeated_fan_edge == DartOfEdge::kNoKey, "dualOfTriangles: a hole's fan repeats an edge");
 
   // Simplex vertices and twins.
   SimplexMesh mesh;
@@ -138,8 +170,9 @@ dualOfTriangles(const TriangleMesh& input, const DualOptions& options)
   for (std::uint32_t t = 0; t < tris.size(); ++t)
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t a = tris[t][i], b = tris[t][(i + 1) % 3];
-      const std::uint32_t twin = dart_of_edge.at(edgeKey(b, a));
-      mesh.setTwin(DartId(3 * t + static_cast<std::uint32_t>(i)), DartId(twin));
+      const std::uint32_t* twin = dart_of_edge.find(edgeKey(b, a));
+      PCL_SIMPLEX_CHECK(twin != nullptr, "dualOfTriangles: an edge without its reverse after closing the holes");
+      mesh.setTwin(DartId(3 * t + static_cast<std::uint32_t>(i)), DartId(*twin));
     }
 
   // Faces, one per referenced triangle-mesh vertex, in vertex order. The orbit of the dart whose

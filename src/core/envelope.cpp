@@ -190,15 +190,21 @@ decimate(SimplexMesh& mesh, std::size_t target)
   std::vector<std::uint8_t> dirty;
   std::vector<FaceId> touched;
   while (mesh.numVertices() > target) {
-    area.assign(mesh.faceCapacity(), 0.0);
-    for (FaceId f : mesh.faces())
-      area[f.idx()] = faceArea(mesh, f);
+    // Edges whose removal the faces' degrees forbid are left out: their four faces keep their
+    // degrees until one of them is dirty, and then the edge is skipped anyway.
+    area.assign(mesh.faceCapacity(), -1.0);
+    const auto areaOf = [&](FaceId f) {
+      double& a = area[f.idx()];
+      if (a < 0.0)
+        a = faceArea(mesh, f);
+      return a;
+    };
     candidates.clear();
     for (VertexId v : mesh.vertices())
       for (int i = 0; i < 3; ++i) {
         const DartId d = SimplexMesh::dart(v, i), e = mesh.twin(d);
-        if (d.idx() < e.idx() && !mesh.isBoundary(mesh.faceOf(d)) && !mesh.isBoundary(mesh.faceOf(e)))
-          candidates.emplace_back(area[mesh.faceOf(d).idx()] + area[mesh.faceOf(e).idx()], d);
+        if (d.idx() < e.idx() && removeEdgeKeepsDegrees(mesh, d))
+          candidates.emplace_back(areaOf(mesh.faceOf(d)) + areaOf(mesh.faceOf(e)), d);
       }
     std::sort(candidates.begin(), candidates.end(),
               [](const auto& a, const auto& b) { return a.first < b.first || (a.first == b.first && a.second < b.second); });

@@ -149,6 +149,7 @@ std::vector<DartId>
 SimplexMesh::faceDarts(FaceId f) const
 {
   std::vector<DartId> out;
+  out.reserve(static_cast<std::size_t>(faceDegree(f)));
   const DartId start = faceDart(f);
   DartId d = start;
   do {
@@ -163,6 +164,7 @@ std::vector<VertexId>
 SimplexMesh::faceVertices(FaceId f) const
 {
   std::vector<VertexId> out;
+  out.reserve(static_cast<std::size_t>(faceDegree(f)));
   for (DartId d : faceDarts(f))
     out.push_back(vertexOf(d));
   return out;

@@ -88,42 +88,47 @@ insertEdge(SimplexMesh& mesh, DartId a, DartId b, const Vec3& pa, const Vec3& pb
 // ---------------------------------------------------------------------------------------------
 
 bool
-canRemoveEdge(const SimplexMesh& mesh, DartId d)
+removeEdgeKeepsDegrees(const SimplexMesh& mesh, DartId d)
 {
   if (!isLiveDart(mesh, d))
     return false;
   const DartId e = mesh.twin(d);
-  const VertexId x = SimplexMesh::vertexOf(d), y = SimplexMesh::vertexOf(e);
   const FaceId f2 = mesh.faceOf(d), f = mesh.faceOf(e);
   if (f == f2 || mesh.isBoundary(f) || mesh.isBoundary(f2))
     return false;
-  const int deg_f = mesh.faceDegree(f), deg_f2 = mesh.faceDegree(f2);
-  if (deg_f + deg_f2 - 4 < 3)
+  if (mesh.faceDegree(f) + mesh.faceDegree(f2) - 4 < 3)
     return false;
   const FaceId ga = mesh.faceOf(SimplexMesh::rotCcw(d)), gb = mesh.faceOf(SimplexMesh::rotCcw(e));
-  if (ga == gb) {
-    if (mesh.faceDegree(ga) - 2 < 3)
-      return false;
-  }
-  else if (mesh.faceDegree(ga) - 1 < 3 || mesh.faceDegree(gb) - 1 < 3) {
+  if (ga == gb)
+    return mesh.faceDegree(ga) - 2 >= 3;
+  return mesh.faceDegree(ga) - 1 >= 3 && mesh.faceDegree(gb) - 1 >= 3;
+}
+
+bool
+canRemoveEdge(const SimplexMesh& mesh, DartId d)
+{
+  if (!removeEdgeKeepsDegrees(mesh, d))
     return false;
-  }
+  const DartId e = mesh.twin(d);
+  const VertexId x = SimplexMesh::vertexOf(d), y = SimplexMesh::vertexOf(e);
+  const FaceId f2 = mesh.faceOf(d), f = mesh.faceOf(e);
+  const FaceId ga = mesh.faceOf(SimplexMesh::rotCcw(d)), gb = mesh.faceOf(SimplexMesh::rotCcw(e));
   // f and f2 must share no vertex besides x and y.
-  const std::vector<VertexId> vf = mesh.faceVertices(f), vf2 = mesh.faceVertices(f2);
-  for (VertexId u : vf) {
+  for (DartId du : mesh.faceCycle(f)) {
+    const VertexId u = SimplexMesh::vertexOf(du);
     if (u == x || u == y)
       continue;
-    for (VertexId w : vf2)
-      if (u == w)
+    for (DartId dw : mesh.faceCycle(f2))
+      if (u == SimplexMesh::vertexOf(dw))
         return false;
   }
   // Dual link condition: f and f2 have no common neighbouring face besides ga and gb (otherwise
   // the merged face would meet that face along two separate edges: a pinched, thin neck).
-  for (DartId u : mesh.faceDarts(f)) {
+  for (DartId u : mesh.faceCycle(f)) {
     const FaceId h = mesh.faceOf(mesh.twin(u));
     if (h == f2 || h == ga || h == gb)
       continue;
-    for (DartId w : mesh.faceDarts(f2))
+    for (DartId w : mesh.faceCycle(f2))
       if (mesh.faceOf(mesh.twin(w)) == h)
         return false;
   }
@@ -189,10 +194,9 @@ canExchangeEdge(const SimplexMesh& mesh, DartId d)
     return false;
   if (ep == eq)
     return false;
-  const std::vector<VertexId> vp = mesh.faceVertices(ep), vq = mesh.faceVertices(eq);
-  for (VertexId u : vp)
-    for (VertexId w : vq)
-      if (u == w)
+  for (DartId du : mesh.faceCycle(ep))
+    for (DartId dw : mesh.faceCycle(eq))
+      if (SimplexMesh::vertexOf(du) == SimplexMesh::vertexOf(dw))
         return false;
   return true;
 }

@@ -151,6 +151,12 @@ TEST(Properties, FollowTheElementsThroughAThousandRandomOperations)
     ASSERT_EQ(fresh[0], changed ? expected_vertices : 0u) << "step " << step << " op " << op;
     ASSERT_EQ(fresh[1], changed ? expected_faces : 0u) << "step " << step << " op " << op;
     self.expectConsistent(m, step);
+    for (FaceId f : m.faces()) { // the allocation-free cycle walks the same darts
+      std::vector<DartId> cycle;
+      for (DartId d : m.faceCycle(f))
+        cycle.push_back(d);
+      ASSERT_EQ(cycle, m.faceDarts(f)) << "step " << step << " face " << f.idx();
+    }
   }
   for (int op = 0; op < 4; ++op)
     EXPECT_GT(done[static_cast<std::size_t>(op)], 100) << "operator " << op;

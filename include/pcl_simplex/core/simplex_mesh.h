@@ -175,6 +175,10 @@ public:
   int faceDegree(FaceId f) const { return static_cast<int>(face_degree_[f.idx()]); }
   /** \brief faceDegree() counted by walking the cycle (for the validator). */
   int walkedFaceDegree(FaceId f) const;
+  class FaceCycle;
+  /** \brief The darts of f in CCW order starting at faceDart(f), as a range that allocates
+    *  nothing (it walks faceNext() faceDegree(f) times): for loops over every face of a mesh. */
+  FaceCycle faceCycle(FaceId f) const;
   /** \brief The darts of f in CCW order starting at faceDart(f). */
   std::vector<DartId> faceDarts(FaceId f) const;
   /** \brief The vertices of f in CCW order (seen from outside). */
@@ -368,6 +372,34 @@ private:
   const std::vector<std::uint8_t>* alive_;
 };
 
+/** \brief The darts of one face, walked without allocation (SimplexMesh::faceCycle()). */
+class SimplexMesh::FaceCycle
+{
+public:
+  class Iterator
+  {
+  public:
+    Iterator(const SimplexMesh* mesh, DartId d, int left) : mesh_(mesh), d_(d), left_(left) {}
+    DartId operator*() const { return d_; }
+    Iterator& operator++() { d_ = mesh_->faceNext(d_); --left_; return *this; }
+    bool operator!=(const Iterator& o) const { return left_ != o.left_; }
+    bool operator==(const Iterator& o) const { return left_ == o.left_; }
+
+  private:
+    const SimplexMesh* mesh_;
+    DartId d_;
+    int left_; ///< darts still to visit
+  };
+  FaceCycle(const SimplexMesh* mesh, FaceId f) : mesh_(mesh), f_(f) {}
+  Iterator begin() const { return Iterator(mesh_, mesh_->faceDart(f_), mesh_->faceDegree(f_)); }
+  Iterator end() const { return Iterator(mesh_, DartId(), 0); }
+
+private:
+  const SimplexMesh* mesh_;
+  FaceId f_;
+};
+
+inline SimplexMesh::FaceCycle SimplexMesh::faceCycle(FaceId f) const { return FaceCycle(this, f); }
 inline SimplexMesh::Range<VertexId> SimplexMesh::vertices() const { return Range<VertexId>(&vertex_alive_); }
 inline SimplexMesh::Range<FaceId> SimplexMesh::faces() const { return Range<FaceId>(&face_alive_); }
 

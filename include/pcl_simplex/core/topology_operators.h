@@ -95,6 +95,12 @@ DartId insertEdge(SimplexMesh& mesh, DartId a, DartId b, const Vec3& pa, const V
   *    two new edges are different). */
 bool canRemoveEdge(const SimplexMesh& mesh, DartId d);
 
+/** \brief The conditions of canRemoveEdge() on the degrees of f, f2, ga and gb alone (d live, f
+  * and f2 distinct surface faces, the merged face and ga, gb of degree >= 3 after the removal):
+  * O(1), and false only when canRemoveEdge() is false, so a pass over many edges can drop the
+  * failing ones before sorting them while the four faces keep their degrees. */
+bool removeEdgeKeepsDegrees(const SimplexMesh& mesh, DartId d);
+
 /** \brief Remove the edge of d = x -> y together with both endpoints (which would drop to degree 2),
   * merging the two faces on its sides; the faces at its far ends lose x resp. y.
   *
