@@ -157,14 +157,16 @@ TriangleBvh::buildNodes(const TriangleMesh& mesh, std::vector<std::uint32_t> ids
       continue;
     }
 
-    // Binned SAH over the three axes.
+    // Binned SAH along the longest axis of the centroids' box (binning all three axes costs three
+    // times the build for trees that are barely better on surface meshes).
     int best_axis = -1;
     int best_split = -1;
     double best_cost = std::numeric_limits<double>::infinity();
-    for (int axis = 0; axis < 3; ++axis) {
-      const double extent = centroid_bounds.hi[axis] - centroid_bounds.lo[axis];
-      if (!(extent > 0.0))
-        continue;
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (centroid_bounds.hi[k] - centroid_bounds.lo[k] > centroid_bounds.hi[axis] - centroid_bounds.lo[axis])
+        axis = k;
+    if (const double extent = centroid_bounds.hi[axis] - centroid_bounds.lo[axis]; extent > 0.0) {
       const double inv = kBins / extent;
       Box bin_box[kBins];
       std::uint32_t bin_count[kBins] = {};

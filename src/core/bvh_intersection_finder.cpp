@@ -13,4 +13,12 @@ BvhIntersectionFinder::intersectingTriangles(const TriangleMesh& mesh) const
   return std::move(s.involved);
 }
 
+std::vector<std::uint8_t>
+BvhIntersectionFinder::intersectingTriangles(const TriangleMesh& mesh, const std::vector<std::uint8_t>& candidates) const
+{
+  SelfIntersections s = countSelfIntersectionsTouching(mesh, candidates, relative_tolerance_, threads_, 0);
+  s.involved.resize(mesh.triangles.size(), 0);
+  return std::move(s.involved);
+}
+
 } // namespace pcl_simplex

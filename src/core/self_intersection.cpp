@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/bvh.h>
+#include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/self_intersection.h>
 #include <pcl_simplex/core/triangle_triangle.h>
 
@@ -6,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace pcl_simplex {
 
@@ -65,36 +67,30 @@ meshTrianglesIntersect(const TriangleMesh& mesh, std::uint32_t i, std::uint32_t 
   return trianglesIntersect(P[ti[0]], P[ti[1]], P[ti[2]], P[tj[0]], P[tj[1]], P[tj[2]], eps);
 }
 
+namespace {
+
+/** The pairs (i, j) of valid triangles that intersect, i from queries and j from the BVH over
+  * indexed; a pair found from both sides (both in queries and indexed) is kept once (i < j). */
 SelfIntersections
-countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance, int threads,
-                       std::size_t max_examples)
+collectPairs(const TriangleMesh& mesh, const std::vector<std::uint32_t>& queries,
+             const std::vector<std::uint32_t>& indexed, const std::vector<std::uint8_t>& is_query,
+             const std::vector<std::uint8_t>& is_indexed, double eps, int threads, std::size_t max_examples)
 {
   SelfIntersections result;
   const std::size_t n = mesh.triangles.size();
-  const std::size_t n_points = mesh.points.size();
-  Bounds box;
-  for (const auto& tri : mesh.triangles)
-    if (!isDegenerateTriangle(tri, n_points))
-      for (int k = 0; k < 3; ++k)
-        box.extend(mesh.points[tri[k]]);
-  const std::vector<std::uint32_t> valid = nonDegenerateTriangles(mesh);
-  result.skipped_degenerate = n - valid.size();
-  if (valid.size() < 2) {
-    result.involved.assign(n, 0);
+  std::vector<std::uint8_t> involved(n, 0);
+  if (queries.empty() || indexed.empty()) {
+    result.involved = std::move(involved);
     return result;
   }
-
   TriangleBvh bvh;
-  bvh.build(mesh, valid);
-  const double eps = relative_tolerance * box.diagonal();
-
-  std::vector<std::uint8_t> involved(n, 0);
+  bvh.build(mesh, indexed);
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
   const int n_threads = detail::threadCount(threads);
   found.resize(static_cast<std::size_t>(n_threads));
   std::size_t pairs = 0;
-  const std::int64_t n_valid = static_cast<std::int64_t>(valid.size());
-#pragma omp parallel num_threads(n_threads) reduction(+ : pairs) if (n_valid > 2000)
+  const std::int64_t n_queries = static_cast<std::int64_t>(queries.size());
+#pragma omp parallel num_threads(n_threads) reduction(+ : pairs) if (n_queries > 2000)
   {
 #ifdef _OPENMP
     const int tid = omp_get_thread_num();
@@ -105,8 +101,8 @@ countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance, int 
     candidates.reserve(64);
     auto& local = found[static_cast<std::size_t>(tid)];
 #pragma omp for schedule(dynamic, 256)
-    for (std::int64_t k = 0; k < n_valid; ++k) {
-      const std::uint32_t i = valid[static_cast<std::size_t>(k)];
+    for (std::int64_t k = 0; k < n_queries; ++k) {
+      const std::uint32_t i = queries[static_cast<std::size_t>(k)];
       const auto& t = mesh.triangles[i];
       const Vec3& a = mesh.points[t[0]];
       const Vec3& b = mesh.points[t[1]];
@@ -117,11 +113,11 @@ countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance, int 
       candidates.clear();
       bvh.overlappingTriangles(lo, hi, candidates);
       for (std::uint32_t j : candidates) {
-        if (j <= i)
-          continue;
+        if (j == i || (j < i && is_query[j] && is_indexed[i]))
+          continue; // the pair is (or was) tested from j's side
         if (meshTrianglesIntersect(mesh, i, j, eps)) {
           ++pairs;
-          local.emplace_back(i, j);
+          local.emplace_back(std::min(i, j), std::max(i, j));
         }
       }
     }
@@ -145,6 +141,62 @@ countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance, int 
   const std::size_t keep = std::min(max_examples, all.size());
   std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep), all.end());
   result.examples.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep));
+  return result;
+}
+
+/** eps of the rule: relative_tolerance x the diagonal of the non-degenerate triangles' box. */
+double
+contactTolerance(const TriangleMesh& mesh, double relative_tolerance)
+{
+  Bounds box;
+  const std::size_t n_points = mesh.points.size();
+  for (const auto& tri : mesh.triangles)
+    if (!isDegenerateTriangle(tri, n_points))
+      for (int k = 0; k < 3; ++k)
+        box.extend(mesh.points[tri[k]]);
+  return relative_tolerance * box.diagonal();
+}
+
+} // namespace
+
+SelfIntersections
+countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance, int threads,
+                       std::size_t max_examples)
+{
+  const std::size_t n = mesh.triangles.size();
+  const std::vector<std::uint32_t> valid = nonDegenerateTriangles(mesh);
+  if (valid.size() < 2) {
+    SelfIntersections result;
+    result.skipped_degenerate = n - valid.size();
+    result.involved.assign(n, 0);
+    return result;
+  }
+  std::vector<std::uint8_t> all(n, 1);
+  SelfIntersections result = collectPairs(mesh, valid, valid, all, all, contactTolerance(mesh, relative_tolerance),
+                                          threads, max_examples);
+  result.skipped_degenerate = n - valid.size();
+  return result;
+}
+
+SelfIntersections
+countSelfIntersectionsTouching(const TriangleMesh& mesh, const std::vector<std::uint8_t>& candidates,
+                               double relative_tolerance, int threads, std::size_t max_examples)
+{
+  const std::size_t n = mesh.triangles.size();
+  if (candidates.size() != n)
+    throw InvalidInputError("countSelfIntersectionsTouching: " + std::to_string(candidates.size()) +
+                            " candidate flags for " + std::to_string(n) + " triangles");
+  const std::vector<std::uint32_t> valid = nonDegenerateTriangles(mesh);
+  std::vector<std::uint32_t> indexed;
+  for (std::uint32_t t : valid)
+    if (candidates[t])
+      indexed.push_back(t);
+  std::vector<std::uint8_t> all(n, 1);
+  // Every valid triangle is queried against the BVH of the candidates: a pair of two
+  // non-candidates is never tested.
+  SelfIntersections result = collectPairs(mesh, valid, indexed, all, candidates,
+                                          contactTolerance(mesh, relative_tolerance), threads, max_examples);
+  result.skipped_degenerate = n - valid.size();
   return result;
 }
 

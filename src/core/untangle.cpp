@@ -36,6 +36,28 @@ countFlags(const std::vector<std::uint8_t>& flags)
   return static_cast<std::size_t>(std::count(flags.begin(), flags.end(), 1));
 }
 
+/** Per FaceFan triangle: 1 when its face has a vertex in patch or next to it. */
+std::vector<std::uint8_t>
+trianglesNear(const SimplexMesh& mesh, const std::vector<VertexId>& patch)
+{
+  std::vector<std::uint8_t> near(mesh.vertexCapacity(), 0);
+  for (VertexId v : patch) {
+    near[v.idx()] = 1;
+    for (int i = 0; i < 3; ++i)
+      near[mesh.neighbor(v, i).idx()] = 1;
+  }
+  std::vector<std::uint8_t> triangles;
+  for (FaceId f : mesh.faces()) {
+    if (mesh.isBoundary(f))
+      continue;
+    bool moved = false;
+    for (DartId d : mesh.faceCycle(f))
+      moved = moved || near[SimplexMesh::vertexOf(d).idx()];
+    triangles.insert(triangles.end(), static_cast<std::size_t>(mesh.faceDegree(f)), moved ? 1 : 0);
+  }
+  return triangles;
+}
+
 } // namespace
 
 UntangleReport
@@ -62,8 +84,8 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
     frontier.clear();
     for (FaceId f : mesh.faces())
       if (faces[f.idx()])
-        for (VertexId v : mesh.faceVertices(f))
-          if (!released[v.idx()]) {
+        for (DartId d : mesh.faceCycle(f))
+          if (const VertexId v = SimplexMesh::vertexOf(d); !released[v.idx()]) {
             released[v.idx()] = 1;
             frontier.push_back(v);
           }
@@ -95,7 +117,9 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
         pos[patch[k].idx()] = smoothed[k];
     }
     ++report.passes;
-    crossing = finder.intersectingTriangles(toTriangleMesh(mesh));
+    // Only triangles of faces around the patch moved (a face's point depends on its vertices'
+    // normals, so on their neighbours too); crossings of the others were all in the patch.
+    crossing = finder.intersectingTriangles(toTriangleMesh(mesh), trianglesNear(mesh, patch));
     report.final_triangles = countFlags(crossing);
   }
   return report;

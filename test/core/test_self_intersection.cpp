@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/bvh_intersection_finder.h>
+#include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/self_intersection.h>
 #include <pcl_simplex/core/triangle_triangle.h>
 
@@ -158,4 +159,44 @@ TEST(SelfIntersection, BvhIntersectionFinderFlagsTheTrianglesOfIntersectingPairs
   const std::vector<std::uint8_t> none = BvhIntersectionFinder().intersectingTriangles(clean);
   EXPECT_EQ(none.size(), clean.triangles.size());
   EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
+}
+
+TEST(SelfIntersection, TouchingCandidatesCountsExactlyThePairsWithACandidate)
+{
+  // Two overlapping spheres: with the triangles of the first sphere's upper half as candidates,
+  // the count equals the O(n^2) count of intersecting pairs with at least one candidate, each once.
+  TriangleMesh m = test::icosphere(2, 1.0);
+  const std::uint32_t first = static_cast<std::uint32_t>(m.triangles.size());
+  const TriangleMesh b = test::icosphere(2, 1.0, {0.7, 0.2, 0.1});
+  const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
+  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
+  for (auto t : b.triangles)
+    m.triangles.push_back({{t[0] + off, t[1] + off, t[2] + off}});
+  std::vector<std::uint8_t> candidates(m.triangles.size(), 0);
+  for (std::uint32_t t = 0; t < first; ++t)
+    candidates[t] = m.points[m.triangles[t][0]][2] > 0.0 ? 1 : 0;
+  const double eps = 1e-9 * boundingBox(m).diagonal();
+  std::size_t expected = 0, all = 0;
+  std::vector<std::uint8_t> expected_involved(m.triangles.size(), 0);
+  for (std::uint32_t i = 0; i < m.triangles.size(); ++i)
+    for (std::uint32_t j = i + 1; j < m.triangles.size(); ++j)
+      if (meshTrianglesIntersect(m, i, j, eps)) {
+        ++all;
+        if (candidates[i] || candidates[j]) {
+          ++expected;
+          expected_involved[i] = expected_involved[j] = 1;
+        }
+      }
+  ASSERT_GT(expected, 5u);
+  ASSERT_LT(expected, all); // some pairs have no candidate and must not be found
+  for (int threads : {1, 2}) {
+    const SelfIntersections s = countSelfIntersectionsTouching(m, candidates, 1e-9, threads);
+    EXPECT_EQ(s.pairs, expected);
+    EXPECT_EQ(s.involved, expected_involved);
+  }
+  // Every triangle a candidate: the full search.
+  const std::vector<std::uint8_t> every(m.triangles.size(), 1);
+  EXPECT_EQ(countSelfIntersectionsTouching(m, every).pairs, all);
+  EXPECT_EQ(BvhIntersectionFinder(2).intersectingTriangles(m, every), countSelfIntersections(m).involved);
+  EXPECT_THROW(countSelfIntersectionsTouching(m, std::vector<std::uint8_t>(3, 1)), InvalidInputError);
 }

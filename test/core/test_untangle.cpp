@@ -71,6 +71,49 @@ TEST(Untangle, SmoothsAPatchPushedThroughTheOtherSideBack)
   }
 }
 
+namespace {
+
+/** Searches the whole mesh every time (the interface's default for the candidate search). */
+class FullSearch : public IntersectionFinder
+{
+public:
+  std::vector<std::uint8_t> intersectingTriangles(const TriangleMesh& mesh) const override
+  {
+    ++calls;
+    return BvhIntersectionFinder(1).intersectingTriangles(mesh);
+  }
+  mutable int calls = 0;
+};
+
+} // namespace
+
+TEST(Untangle, SearchingOnlyAroundThePatchFindsWhatAFullSearchFinds)
+{
+  // After each pass the BVH finder tests only pairs touching the faces around the smoothed patch;
+  // a finder that searches everything must see the same crossings, so both runs end identical.
+  SimplexMesh a = geodesicSphere(8, 1.0);
+  for (VertexId v : a.vertices()) {
+    Vec3& p = a.positions()[v.idx()];
+    if (p.z > 0.9)
+      p.z -= 1.95;
+    if (p.x > 0.93)
+      p.x -= 1.9; // a second fold elsewhere
+  }
+  SimplexMesh b = a;
+  UntangleParams params;
+  params.passes = 20;
+  params.iterations = 2; // slow smoothing: several passes, each with crossings left
+  const FullSearch full;
+  const UntangleReport ra = untangle(a, full, params);
+  const UntangleReport rb = untangle(b, BvhIntersectionFinder(2), params);
+  ASSERT_GE(ra.passes, 3);
+  EXPECT_EQ(full.calls, ra.passes + 1);
+  EXPECT_EQ(ra.passes, rb.passes);
+  EXPECT_EQ(ra.initial_triangles, rb.initial_triangles);
+  EXPECT_EQ(ra.final_triangles, rb.final_triangles);
+  EXPECT_EQ(a.positions(), b.positions());
+}
+
 TEST(Untangle, RejectsParametersOutOfRange)
 {
   SimplexMesh m = geodesicSphere(3, 1.0);

@@ -24,6 +24,9 @@ public:
   {}
 
   std::vector<std::uint8_t> intersectingTriangles(const TriangleMesh& mesh) const override;
+  /** \brief countSelfIntersectionsTouching(): a BVH over the candidates only. */
+  std::vector<std::uint8_t> intersectingTriangles(const TriangleMesh& mesh,
+                                                  const std::vector<std::uint8_t>& candidates) const override;
 
 private:
   int threads_;

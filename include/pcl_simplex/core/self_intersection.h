@@ -52,4 +52,13 @@ SelfIntersections
 countSelfIntersections(const TriangleMesh& mesh, double relative_tolerance = 1e-9, int threads = 0,
                        std::size_t max_examples = 10);
 
+/** \brief The pairs of countSelfIntersections() with at least one triangle flagged in candidates:
+ * for a mesh in which only the candidates moved since a search that found pairs only among them,
+ * this is every pair. Costs a BVH over the candidates and one query per triangle.
+ * \param[in] candidates one flag per triangle of mesh
+ * \throw InvalidInputError when candidates has the wrong size */
+SelfIntersections
+countSelfIntersectionsTouching(const TriangleMesh& mesh, const std::vector<std::uint8_t>& candidates,
+                               double relative_tolerance = 1e-9, int threads = 0, std::size_t max_examples = 10);
+
 } // namespace pcl_simplex

@@ -32,6 +32,15 @@ public:
   /** \brief Per triangle of mesh: 1 when it intersects another triangle (triangles meeting only along
     *  a shared edge or at a shared vertex do not count). */
   virtual std::vector<std::uint8_t> intersectingTriangles(const TriangleMesh& mesh) const = 0;
+  /** \brief The same flags when every crossing pair of mesh has a triangle among candidates (one
+    *  flag per triangle): after a search whose crossings were all among triangles that have moved
+    *  since. A finder may then test only pairs that touch a candidate; this default searches all. */
+  virtual std::vector<std::uint8_t> intersectingTriangles(const TriangleMesh& mesh,
+                                                          const std::vector<std::uint8_t>& candidates) const
+  {
+    (void)candidates;
+    return intersectingTriangles(mesh);
+  }
 };
 
 /** \brief Parameters of untangle(). */
