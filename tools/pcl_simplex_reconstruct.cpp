@@ -327,7 +327,10 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
                r.end_contours, p.cleanup.open_missing, r.point_spacing, r.opened_faces);
   if (r.zones_kept_closed > 0)
     print_info("  %zu zones without data kept closed (they touch a hole or cannot be cut)\n", r.zones_kept_closed);
-  print_info("  fit %.0f ms, total %.0f ms\n", fit_ms, total.toc());
+  std::string stages;
+  for (const auto& t : r.stage_times)
+    stages += (stages.empty() ? "" : ", ") + t.stage + " " + std::to_string(static_cast<long>(std::lround(t.seconds * 1000)));
+  print_info("  fit %.0f ms (%s ms), total %.0f ms\n", fit_ms, stages.c_str(), total.toc());
   if (crossing > 0) {
     if (s.allow_intersections) {
       print_warn("%s crosses itself: %zu self-intersecting triangles remain (accepted: -allow_intersections)\n",

@@ -12,6 +12,7 @@
 #include "fit_stages.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -171,20 +172,32 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   if (params.threads == 0)
     tuner.calibrate();
   const int threads = params.threads > 0 ? params.threads : tuner.best();
+  auto clock = std::chrono::steady_clock::now();
+  const auto lap = [&](const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    result.stage_times.push_back({stage, std::chrono::duration<double>(now - clock).count()});
+    clock = now;
+  };
   const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads);
+  lap("data");
   result.mesh = initialMesh(data, params, inputs, result, threads);
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;
   result.point_spacing = data.spacing;
+  lap("start");
 
   if (result.start == InitialShape::Sheet)
     detail::openSheetGaps(fit);
   detail::approach(fit);
+  lap("approach");
   detail::uniformLevels(fit);
+  lap("uniform");
   detail::adaptAndRefine(fit, result);
+  lap("adapt");
   detail::cleanUp(fit, inputs.intersections, result);
+  lap("clean-up");
 
   result.iterations = fit.iterations;
   result.cancelled = fit.cancelled;

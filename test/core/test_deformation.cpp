@@ -8,7 +8,9 @@
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/subdivision.h>
 
+#include <chrono>
 #include <random>
+#include <string>
 
 using namespace pcl_simplex;
 
@@ -347,8 +349,20 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
     ++calls;
     return true;
   };
+  const auto t0 = std::chrono::steady_clock::now();
   const ReconstructionResult r = reconstructSurface(pts, p, in);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_VALID(r.mesh);
+  // The stages in the order of the file documentation, their times within the call's.
+  std::vector<std::string> stages;
+  double sum = 0.0;
+  for (const StageTime& t : r.stage_times) {
+    stages.push_back(t.stage);
+    EXPECT_GE(t.seconds, 0.0) << t.stage;
+    sum += t.seconds;
+  }
+  EXPECT_EQ(stages, (std::vector<std::string>{"data", "start", "approach", "uniform", "adapt", "clean-up"}));
+  EXPECT_LE(sum, wall);
   EXPECT_GE(r.mesh.numVertices(), 720u); // 180 -> 720 uniformly, then adaptive refinement
   EXPECT_LE(r.mesh.numVertices(), 800u); // never above max_vertices
   EXPECT_TRUE(r.mesh.isClosed());

@@ -240,6 +240,13 @@ struct ReconstructionInputs
 };
 
 /** \brief Result of reconstructSurface(). */
+/** \brief Wall-clock time of one stage of the fit. */
+struct StageTime
+{
+  std::string stage; ///< "data", "start", "approach", "uniform", "adapt", "clean-up"
+  double seconds = 0;
+};
+
 struct ReconstructionResult
 {
   /** \brief The fitted mesh; where no data is near it has holes (boundary faces) whose borders
@@ -269,6 +276,8 @@ struct ReconstructionResult
   SheetView sheet = SheetView::Plane;
   /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
   Envelope envelope;
+  /** \brief Wall-clock seconds of each stage, in the order they ran. */
+  std::vector<StageTime> stage_times;
 };
 
 /** \brief Geodesic sphere enclosing points: centre of the bounding box, radius 1.05 x the largest
