@@ -197,9 +197,11 @@ TEST(EndContours, AZoneBecomesAHoleAndTheRestKeepsItsIds)
     EXPECT_EQ(self[v], v);
     EXPECT_LT(m.position(v).z, 0.95);
   }
-  for (FaceId f : m.faces())
-    if (!m.isBoundary(f))
+  for (FaceId f : m.faces()) {
+    if (!m.isBoundary(f)) {
       EXPECT_LT(faceCentroid(m, f).z, 0.85);
+    }
+  }
   // A zone next to that hole grows it: still one hole, now wider.
   std::vector<std::uint8_t> next(m.faceCapacity(), 0);
   for (FaceId f : m.faces())
@@ -210,9 +212,11 @@ TEST(EndContours, AZoneBecomesAHoleAndTheRestKeepsItsIds)
   EXPECT_EQ(again.kept_closed, 0u);
   EXPECT_EQ(again.holes, 0u);
   EXPECT_EQ(m.numBoundaryFaces(), 1u);
-  for (FaceId f : m.faces())
-    if (!m.isBoundary(f))
+  for (FaceId f : m.faces()) {
+    if (!m.isBoundary(f)) {
       EXPECT_LT(faceCentroid(m, f).z, 0.65);
+    }
+  }
 }
 
 TEST(EndContours, BorderPointsAreWhereTheScanEnds)
