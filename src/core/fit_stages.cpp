@@ -23,6 +23,9 @@ namespace {
 
 /** k of the isolated-point test: the distance to the 8th nearest neighbour. */
 constexpr int kOutlierNeighbors = 8;
+/** findBorderPoints()'s defaults (border_points.h): 32 neighbours, a gap of half their radius. */
+constexpr int kBorderNeighbors = 32;
+constexpr double kBorderRatio = 0.5;
 /** A run has converged when the mean vertex-to-data distance changed by less than this fraction
   * over the last kResidualWindow steps... */
 constexpr double kResidualTolerance = 2e-3;
@@ -345,15 +348,22 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
   }
 }
 
+std::vector<Vec3>
+dataBorder(const std::vector<Vec3>& points, int threads)
+{
+  const std::vector<std::uint8_t> flags = findBorderPoints(points, kBorderNeighbors, kBorderRatio, threads);
+  std::vector<Vec3> border;
+  for (std::size_t i = 0; i < flags.size(); ++i)
+    if (flags[i])
+      border.push_back(points[i]);
+  return border;
+}
+
 void
 fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result)
 {
   // The border of the data, indexed: the contours' targets.
-  const std::vector<std::uint8_t> flags = findBorderPoints(fit.data.points, 32, 0.5, fit.threads());
-  std::vector<Vec3> border;
-  for (std::size_t i = 0; i < flags.size(); ++i)
-    if (flags[i])
-      border.push_back(fit.data.points[i]);
+  const std::vector<Vec3> border = fit.border.valid() ? fit.border.get() : dataBorder(fit.data.points, fit.threads());
   if (border.empty())
     return;
   const std::unique_ptr<ClosestPointQuery> border_query = makeRTreeClosestPoint(border);

@@ -4,6 +4,7 @@
 
 #include <pcl_simplex/core/reconstruction.h>
 
+#include <future>
 #include <memory>
 #include <vector>
 
@@ -51,6 +52,8 @@ struct FitContext
   int iterations = 0;
   bool cancelled = false;
   double mean_distance = 0.0, max_distance = 0.0;
+  /** dataBorder() when it was started before the fit (on another core while the envelope is built). */
+  std::shared_future<std::vector<Vec3>> border;
 };
 
 /** Stage 0: set isolated points aside, choose k from the noise, index the points. */
@@ -69,6 +72,8 @@ void adaptAndRefine(FitContext& fit, ReconstructionResult& result);
 /** Stage 5: untangle (with the given finder, else the core's BVH one), then open the zones far
   * from the data (end contours) and fit their contours. */
 void cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
+/** The border points of the data (findBorderPoints()): the targets of the end contours. */
+std::vector<Vec3> dataBorder(const std::vector<Vec3>& points, int threads);
 /** The end contours' deformation: contour vertices attracted to the border of the data. */
 void fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
 

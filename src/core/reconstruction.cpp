@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <string>
 
@@ -180,9 +181,16 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   };
   const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads);
   lap("data");
+  // The envelope's decimation runs on one core: with two or more threads the data's border (the
+  // end contours' targets) is found on another meanwhile.
+  std::shared_future<std::vector<Vec3>> border;
+  if (threads > 1 && inputs.initial == nullptr && params.approach.start == InitialShape::Envelope &&
+      params.cleanup.open_missing > 0.0 && params.cleanup.contour_iterations > 0)
+    border = std::async(std::launch::async, [&data] { return detail::dataBorder(data.points, 1); }).share();
   result.mesh = initialMesh(data, params, inputs, result, threads);
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
+  fit.border = border;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;
   result.point_spacing = data.spacing;
