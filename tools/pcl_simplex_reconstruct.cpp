@@ -255,12 +255,14 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   auto last = start;
   bool drew = false;
   if (!s.quiet)
-    simplex.setProgressCallback([&](int iteration, int stage, double residual) {
+    simplex.setProgressInfoCallback([&](const pcl_simplex::ProgressInfo& info) {
       const auto now = std::chrono::steady_clock::now();
       if (now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
         last = now;
         drew = true;
-        std::fprintf(stderr, "\r  [stage %d] iteration %5d  mean distance %.4g   ", stage, iteration, residual);
+        std::fprintf(stderr, "\r  [stage %d] iteration %5d  %zu vertices  mean distance %.4g  %3.0f %%, ~%.0f s left (estimate)   ",
+                     info.stage, info.iteration, info.vertices, info.residual, 100.0 * info.fraction_done,
+                     info.seconds_left);
       }
       return true;
     });

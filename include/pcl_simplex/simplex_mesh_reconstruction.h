@@ -163,7 +163,19 @@ public:
     *  It must index the same finite input points; nullptr restores the default. */
   inline void setClosestPointQuery(std::shared_ptr<const pcl_simplex::ClosestPointQuery> query) { query_ = std::move(query); }
   /** \brief Called after every iteration; returning false cancels (the current mesh is output). */
-  inline void setProgressCallback(ProgressCallback cb) { progress_ = std::move(cb); }
+  inline void setProgressCallback(ProgressCallback cb)
+  {
+    progress_info_ = nullptr;
+    progress_ = std::move(cb);
+  }
+  /** \brief Same, with everything the core reports: stage, level, vertices, residual, elapsed
+    *  seconds and the estimate of the seconds left (pcl_simplex::ProgressInfo). Replaces a callback
+    *  set by setProgressCallback() and the other way round. */
+  inline void setProgressInfoCallback(pcl_simplex::ProgressCallback cb)
+  {
+    progress_ = nullptr;
+    progress_info_ = std::move(cb);
+  }
 
   /** \brief The simplex mesh of the last successful reconstruction. */
   inline const pcl_simplex::SimplexMesh& getSimplexMesh() const { return result_.mesh; }
@@ -193,6 +205,7 @@ private:
   std::shared_ptr<pcl_simplex::SimplexMesh> initial_;
   std::shared_ptr<const pcl_simplex::ClosestPointQuery> query_;
   ProgressCallback progress_;
+  pcl_simplex::ProgressCallback progress_info_;
   pcl_simplex::ReconstructionResult result_;
   /** Finite input points the last fit used (indices into input_). */
   pcl::IndicesPtr finite_;

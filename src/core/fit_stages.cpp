@@ -12,6 +12,7 @@
 #include "fit_stages.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -159,6 +160,32 @@ configureDeformer(Deformer& deformer, const FitContext& fit, const Run& run)
   deformer.setThreadTuner(&fit.tuner);
 }
 
+/** Upper bound of the vertex-iterations of the runs that follow run: each run's maximum iterations
+  * times its vertices (uniform levels multiply them by 4; refinement passes, at most the passes
+  * left and at the budget at most the coarsening cycles left, and the contours work at the budget). */
+double
+plannedAfter(const FitContext& fit, const Run& run)
+{
+  const ReconstructionParams& p = fit.params;
+  const double budget = static_cast<double>(fit.budget);
+  double after = 0.0;
+  if (run.stage <= 2) {
+    // The approach runs on level 0's mesh; uniform level l has 4^l times its vertices.
+    double v = static_cast<double>(fit.mesh.numVertices()) * (run.stage == 2 ? 4.0 : 1.0);
+    for (int level = run.stage == 1 ? 0 : run.level + 1; level < fit.levels; ++level, v *= 4.0)
+      after += p.dynamics.iterations * v;
+  }
+  if (run.stage <= 4 && p.refinement.threshold > 0.0) {
+    int passes_left = run.stage <= 2 ? p.refinement.passes : std::max(0, p.refinement.passes - run.pass - 1);
+    if (run.stage == 4)
+      passes_left = std::min(passes_left, run.cycles_left);
+    after += passes_left * static_cast<double>(p.refinement.iterations) * budget;
+  }
+  if (run.stage <= 4 && p.cleanup.open_missing > 0.0)
+    after += p.cleanup.contour_iterations * budget;
+  return after;
+}
+
 /** Reports a step to the progress callback (if any); false, with fit.cancelled set, when it cancels. */
 bool
 reportStep(FitContext& fit, const Run& run, const StepReport& r, double displacement)
@@ -166,6 +193,16 @@ reportStep(FitContext& fit, const Run& run, const StepReport& r, double displace
   if (!fit.progress)
     return true;
   ProgressInfo info;
+  WorkTally& w = fit.work;
+  info.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit.started).count();
+  // The finished runs used this share of their maximum; the others are assumed to do the same.
+  const double share = w.finished_planned > 0.0 ? w.finished_done / w.finished_planned : 1.0;
+  const double left = std::max(0.0, share * w.run_planned - w.run_done) + share * w.after_run;
+  const double working = std::chrono::duration<double>(std::chrono::steady_clock::now() - w.first_step).count();
+  info.seconds_left = w.done > 0.0 ? working / w.done * left : 0.0;
+  const double total = info.elapsed + info.seconds_left;
+  w.fraction_done = std::max(w.fraction_done, total > 0.0 ? info.elapsed / total : 0.0);
+  info.fraction_done = w.fraction_done;
   info.iteration = fit.iterations;
   info.level = run.level;
   info.levels = fit.levels;
@@ -202,11 +239,31 @@ deform(FitContext& fit, const Run& run, int max_iterations)
   const int min_iterations = adapting ? std::min(max_iterations, kAdaptationCycles * adapt.every) : 0;
   int calm = 0;
   double residuals[kResidualWindow] = {};
+  const double vertices = static_cast<double>(fit.mesh.numVertices());
+  WorkTally& w = fit.work;
+  if (w.done == 0.0)
+    w.first_step = std::chrono::steady_clock::now();
+  w.run_planned = max_iterations * vertices;
+  w.run_done = 0.0;
+  w.after_run = plannedAfter(fit, run);
+  // Whatever way the run ends, it counts among the finished ones.
+  struct FinishRun
+  {
+    WorkTally& w;
+    ~FinishRun()
+    {
+      w.finished_planned += w.run_planned;
+      w.finished_done += w.run_done;
+      w.run_planned = w.run_done = 0.0;
+    }
+  } finish{w};
   for (int it = 0; it < max_iterations; ++it) {
     if (adapting && it > 0 && it % adapt.every == 0)
       adaptReferenceMetrics(fit.mesh, deformer.geometry(), adapt.gamma);
     const StepReport r = deformer.step();
     ++fit.iterations;
+    w.done += vertices;
+    w.run_done += vertices;
     fit.mean_distance = r.mean_data_distance;
     fit.max_distance = r.max_data_distance;
     const double rel = r.mean_edge_length > 0 ? r.mean_displacement / r.mean_edge_length : 0.0;
@@ -320,6 +377,8 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
     // After a coarsening cycle half the iterations do: the mesh already matches the data nearly
     // everywhere and only the redistributed vertices move.
     run.stage = at_budget ? 4 : 3;
+    run.pass = pass;
+    run.cycles_left = std::max(0, cycles_left);
     const int iterations = at_budget ? std::max(1, p.refinement.iterations / 2) : p.refinement.iterations;
     deform(fit, run, iterations);
   }
@@ -373,9 +432,14 @@ fitContours(FitContext& fit, const IntersectionFinder* intersections, Reconstruc
   Deformer deformer(fit.mesh);
   configureDeformer(deformer, fit, run);
   deformer.setBorderData(border_query.get());
+  const double vertices = static_cast<double>(fit.mesh.numVertices());
+  fit.work.run_planned = fit.params.cleanup.contour_iterations * vertices;
+  fit.work.run_done = fit.work.after_run = 0.0;
   for (int it = 0; it < fit.params.cleanup.contour_iterations && !fit.cancelled; ++it) {
     const StepReport r = deformer.step();
     ++fit.iterations;
+    fit.work.done += vertices;
+    fit.work.run_done += vertices;
     reportStep(fit, run, r, 0.0);
   }
   // The contours moved: smooth away any crossing they made.

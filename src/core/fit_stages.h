@@ -4,6 +4,7 @@
 
 #include <pcl_simplex/core/reconstruction.h>
 
+#include <chrono>
 #include <future>
 #include <memory>
 #include <vector>
@@ -30,6 +31,20 @@ struct Run
   int rigidity = 1;
   double distance = 0.0; ///< absolute D
   bool adaptive = false; ///< metric parameters adapt during the run
+  int pass = 0;          ///< refinement pass (stages 3 and 4)
+  int cycles_left = 0;   ///< coarsening cycles left (stage 4: each later pass takes one)
+};
+
+/** The schedule's work in vertex-iterations, for ProgressInfo::seconds_left. */
+struct WorkTally
+{
+  double done = 0;           ///< vertex-iterations done in the fit
+  double run_planned = 0;    ///< of the current run: its maximum iterations x its vertices
+  double run_done = 0;       ///< of the current run: done so far
+  double after_run = 0;      ///< the maximum of the runs after the current one
+  double finished_planned = 0, finished_done = 0; ///< of the finished runs
+  double fraction_done = 0;  ///< last reported (reports never go back)
+  std::chrono::steady_clock::time_point first_step; ///< when the first run began: the rate's start
 };
 
 /** What every stage reads and updates. */
@@ -52,6 +67,8 @@ struct FitContext
   int iterations = 0;
   bool cancelled = false;
   double mean_distance = 0.0, max_distance = 0.0;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now(); ///< when the fit began
+  WorkTally work;
   /** dataBorder() when it was started before the fit (on another core while the envelope is built). */
   std::shared_future<std::vector<Vec3>> border;
 };

@@ -173,7 +173,8 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   if (params.threads == 0)
     tuner.calibrate();
   const int threads = params.threads > 0 ? params.threads : tuner.best();
-  auto clock = std::chrono::steady_clock::now();
+  const auto fit_start = std::chrono::steady_clock::now();
+  auto clock = fit_start;
   const auto lap = [&](const char* stage) {
     const auto now = std::chrono::steady_clock::now();
     result.stage_times.push_back({stage, std::chrono::duration<double>(now - clock).count()});
@@ -191,6 +192,7 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   fit.border = border;
+  fit.started = fit_start;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;
   result.point_spacing = data.spacing;

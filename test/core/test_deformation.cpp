@@ -343,10 +343,21 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   p.max_vertices = 800;
   p.dynamics.iterations = 150;
   int calls = 0;
+  ProgressInfo previous;
+  double first_fraction = -1.0;
+  bool monotone = true, bounded = true;
   ReconstructionInputs in;
   in.query = &data;
-  in.progress = [&](const ProgressInfo&) {
+  in.progress = [&](const ProgressInfo& info) {
     ++calls;
+    // Time and the share done only go forward; the estimate of what is left is a finite duration.
+    monotone = monotone && info.elapsed >= previous.elapsed && info.fraction_done >= previous.fraction_done &&
+               info.iteration > previous.iteration;
+    bounded = bounded && info.fraction_done >= 0.0 && info.fraction_done <= 1.0 && info.seconds_left >= 0.0 &&
+              std::isfinite(info.seconds_left);
+    if (first_fraction < 0.0)
+      first_fraction = info.fraction_done;
+    previous = info;
     return true;
   };
   const auto t0 = std::chrono::steady_clock::now();
@@ -363,6 +374,10 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   }
   EXPECT_EQ(stages, (std::vector<std::string>{"data", "start", "approach", "uniform", "adapt", "clean-up"}));
   EXPECT_LE(sum, wall);
+  EXPECT_TRUE(monotone);
+  EXPECT_TRUE(bounded);
+  EXPECT_LE(previous.elapsed, wall);
+  EXPECT_GT(previous.fraction_done, first_fraction); // the share done advanced over the fit
   EXPECT_GE(r.mesh.numVertices(), 720u); // 180 -> 720 uniformly, then adaptive refinement
   EXPECT_LE(r.mesh.numVertices(), 800u); // never above max_vertices
   EXPECT_TRUE(r.mesh.isClosed());

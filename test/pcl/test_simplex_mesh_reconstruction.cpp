@@ -328,6 +328,35 @@ TEST(SimplexMeshReconstruction, ProgressCallbackCancels)
   EXPECT_FALSE(mesh.polygons.empty()); // the mesh reached so far is output
 }
 
+TEST(SimplexMeshReconstruction, ProgressInfoCallbackSeesTheCoresReportAndCancels)
+{
+  // The full report reaches the caller: vertices of the mesh, elapsed time going forward; false
+  // cancels, and setting the three-value callback afterwards replaces it.
+  auto cloud = sphereCloud<pcl::PointXYZ>(1000, 1.0f);
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  fastParameters(s);
+  s.setInputCloud(cloud);
+  int calls = 0;
+  double elapsed = -1.0;
+  s.setProgressInfoCallback([&](const pcl_simplex::ProgressInfo& info) {
+    ++calls;
+    EXPECT_GE(info.vertices, 20u);
+    EXPECT_GE(info.elapsed, elapsed);
+    EXPECT_GE(info.seconds_left, 0.0);
+    elapsed = info.elapsed;
+    return info.iteration < 5;
+  });
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  EXPECT_EQ(calls, 5);
+  EXPECT_TRUE(s.getResult().cancelled);
+  int plain = 0;
+  s.setProgressCallback([&](int, int, double) { return ++plain < 3; });
+  s.reconstruct(mesh);
+  EXPECT_EQ(plain, 3);
+  EXPECT_EQ(calls, 5); // the info callback was replaced
+}
+
 TEST(SimplexMeshReconstruction, InitialMeshFromAPolygonMesh)
 {
   // A closed cube as the initial mesh (converted to its dual), and an open one rejected.

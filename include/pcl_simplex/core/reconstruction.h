@@ -207,6 +207,15 @@ struct ProgressInfo
   std::size_t vertices = 0;
   double residual = 0;      ///< mean vertex-to-data distance
   double displacement = 0;  ///< mean displacement / mean edge length
+  double elapsed = 0;       ///< seconds since the fit started
+  /** \brief Estimated seconds left, on the pessimistic side: the schedule's remaining iterations
+    *  (each run's maximum times the vertices it will have, scaled by the share of their maximum
+    *  that the finished runs needed; the adaptive stage counted with all its passes) at the
+    *  seconds per vertex-iteration measured so far (the work between runs included in that rate).
+    *  Adaptive refinement that stops early ends the fit sooner. */
+  double seconds_left = 0;
+  /** \brief elapsed / (elapsed + seconds_left), never decreasing during a fit. */
+  double fraction_done = 0;
 };
 /** \brief Return false to cancel the fit (the current mesh is returned, cancelled = true). */
 using ProgressCallback = std::function<bool(const ProgressInfo&)>;

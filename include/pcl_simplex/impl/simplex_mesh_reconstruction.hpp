@@ -83,7 +83,9 @@ SimplexMeshReconstruction<PointInT>::fit()
     }
     else
       inputs.make_query = pcl_simplex::makeFlannClosestPoint;
-    if (progress_)
+    if (progress_info_)
+      inputs.progress = progress_info_;
+    else if (progress_)
       inputs.progress = [this](const pcl_simplex::ProgressInfo& info) {
         return progress_(info.iteration, info.stage, info.residual);
       };
