@@ -80,6 +80,9 @@ if(PCL_SIMPLEX_BUILD_TESTS)
              COMMAND pcl_simplex_evaluate does_not_exist.ply does_not_exist_either.ply)
     add_test(NAME eval.tool.bad_samples COMMAND pcl_simplex_evaluate a.ply b.ply -samples -3)
     add_test(NAME eval.tool.unknown_option COMMAND pcl_simplex_evaluate a.ply b.ply -frobnicate)
+    add_test(NAME eval.tool.border_without_cloud COMMAND pcl_simplex_evaluate a.ply b.ply -border)
+    set_tests_properties(eval.tool.border_without_cloud PROPERTIES
+      PASS_REGULAR_EXPRESSION "-border needs -cloud")
     set_tests_properties(eval.tool.no_arguments eval.tool.missing_file eval.tool.bad_samples
                          eval.tool.unknown_option PROPERTIES WILL_FAIL TRUE)
     set(_eval_bunny "${PCL_SIMPLEX_SHARED_DATA_DIR}/stanford_bunny/reconstruction")

@@ -37,6 +37,7 @@ struct Settings
   bool no_selfint = false;
   bool no_topology = false;
   bool no_weld = false;
+  bool border = false;
 };
 
 /** The one place where the options are bound to their fields: help, parsing and ranges. */
@@ -56,6 +57,9 @@ makeOptions(Settings& s)
     .defaultText("off")
     .real("-tolerance", s.tolerance, Range::atLeast(0), "E",
           "self-intersection tolerance as a fraction of the mesh diagonal")
+    .flag("-border", s.border,
+          "with -cloud: also how the mesh's open borders follow the border of the data (its\n"
+          "boundary vertices against the cloud's border points, both ways)")
     .flag("-json", s.json, "print one JSON object on stdout, progress on stderr (else a table)")
     .flag("-no_selfint", s.no_selfint, "skip the self-intersection count")
     .flag("-no_topology", s.no_topology, "skip the topology of the reconstruction")
@@ -133,6 +137,10 @@ main(int argc, char** argv)
                 files.size());
     return 1;
   }
+  if (s.border && !cloud_mode) {
+    print_error("Error: -border needs -cloud (the data whose border the mesh's boundary should follow). Use -h for help.\n");
+    return 1;
+  }
   if (!cloud_mode && files.size() != 2) {
     print_error("Error: need a reconstruction and a reference mesh file (got %zu). Use -h for "
                 "help.\n",
@@ -191,6 +199,16 @@ main(int argc, char** argv)
     out.add("threads", static_cast<long long>(threads));
     out.merge(eval::toJson(distance));
     table += eval::formatTable(distance);
+    if (s.border) {
+      tt.tic();
+      print_highlight(log, "Comparing the mesh's boundary with the data's border ");
+      const eval::BorderDistance border = eval::borderDistance(cloud, reconstruction, threads);
+      print_info(log, "[done, ");
+      print_value(log, "%g", tt.toc());
+      print_info(log, " ms]\n");
+      out.add("border", eval::toJson(border));
+      table += eval::formatTable(border);
+    }
   }
   else {
     pcl_simplex::TriangleMesh reference;

@@ -104,6 +104,34 @@ struct HalfEdges
 
 } // namespace
 
+std::vector<std::uint8_t>
+boundaryVertices(const TriangleMesh& mesh)
+{
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    if (isDegenerateTriangle(t, mesh.points.size()))
+      continue;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = std::min(t[k], t[(k + 1) % 3]), b = std::max(t[k], t[(k + 1) % 3]);
+      edges.push_back((static_cast<std::uint64_t>(a) << 32) | b);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::uint8_t> on_boundary(mesh.points.size(), 0);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i])
+      ++j;
+    if (j - i == 1) {
+      on_boundary[edges[i] >> 32] = 1;
+      on_boundary[edges[i] & 0xffffffffu] = 1;
+    }
+    i = j;
+  }
+  return on_boundary;
+}
+
 TriangleMeshTopology
 checkTriangleMesh(const TriangleMesh& mesh)
 {

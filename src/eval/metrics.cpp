@@ -1,4 +1,7 @@
+#include <pcl_simplex/core/border_points.h>
 #include <pcl_simplex/core/bvh.h>
+#include <pcl_simplex/core/missing_data.h>
+#include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/eval/metrics.h>
 #include <pcl_simplex/eval/sampling.h>
 
@@ -8,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace pcl_simplex {
 namespace eval {
@@ -251,6 +255,63 @@ cloudToMeshDistance(const std::vector<Vec3>& cloud, const TriangleMesh& mesh,
   result.distance = summarize(std::move(distances));
   result.valid = true;
   result.seconds = secondsSince(start);
+  return result;
+}
+
+namespace {
+
+/** Distance from each query to the nearest of points, divided by diagonal. */
+DistanceStatistics
+nearestDistances(const std::vector<Vec3>& queries, const std::vector<Vec3>& points, double diagonal, int threads)
+{
+  const std::unique_ptr<ClosestPointQuery> index = makeRTreeClosestPoint(points);
+  std::vector<Vec3> nearest(queries.size());
+  std::vector<std::uint32_t> found(queries.size(), 0);
+  index->nearestBatch(queries.data(), queries.size(), 1, std::numeric_limits<double>::infinity(), nearest.data(),
+                      found.data(), threads);
+  std::vector<double> d(queries.size());
+  for (std::size_t i = 0; i < queries.size(); ++i)
+    d[i] = found[i] ? norm(nearest[i] - queries[i]) / diagonal : std::numeric_limits<double>::infinity();
+  return summarize(std::move(d));
+}
+
+} // namespace
+
+BorderDistance
+borderDistance(const std::vector<Vec3>& cloud, const TriangleMesh& mesh, int threads)
+{
+  BorderDistance result;
+  result.error = checkMesh(mesh, "mesh");
+  std::vector<Vec3> finite;
+  for (const Vec3& p : cloud)
+    if (isFinite(p))
+      finite.push_back(p);
+  result.diagonal = boundingBox(finite).diagonal();
+  if (result.error.empty() && !(result.diagonal > 0.0))
+    result.error = "the point cloud's bounding box has zero diagonal";
+  if (!result.error.empty())
+    return result;
+  std::vector<Vec3> boundary, border;
+  const std::vector<std::uint8_t> on_boundary = boundaryVertices(mesh);
+  for (std::size_t v = 0; v < on_boundary.size(); ++v)
+    if (on_boundary[v])
+      boundary.push_back(mesh.points[v]);
+  const std::vector<std::uint8_t> on_border = findBorderPoints(finite, 32, 0.5, threads);
+  for (std::size_t i = 0; i < on_border.size(); ++i)
+    if (on_border[i])
+      border.push_back(finite[i]);
+  result.boundary_vertices = boundary.size();
+  result.border_points = border.size();
+  result.spacing = medianPointSpacing(finite) / result.diagonal;
+  if (boundary.empty())
+    result.error = "the mesh has no boundary edge";
+  else if (border.empty())
+    result.error = "the point cloud has no border point";
+  if (!result.error.empty())
+    return result;
+  result.boundary_to_border = nearestDistances(boundary, border, result.diagonal, threads);
+  result.border_to_boundary = nearestDistances(border, boundary, result.diagonal, threads);
+  result.valid = true;
   return result;
 }
 

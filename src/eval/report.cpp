@@ -358,5 +358,38 @@ formatTable(const CloudDistance& d)
   return s;
 }
 
+JsonObject
+toJson(const BorderDistance& b)
+{
+  JsonObject o;
+  o.add("valid", b.valid);
+  if (!b.valid)
+    o.add("error", b.error);
+  o.add("diagonal", b.diagonal)
+      .add("spacing", b.spacing)
+      .add("boundary_vertices", b.boundary_vertices)
+      .add("border_points", b.border_points);
+  if (b.valid)
+    o.add("boundary_to_border", toJson(b.boundary_to_border)).add("border_to_boundary", toJson(b.border_to_boundary));
+  return o;
+}
+
+std::string
+formatTable(const BorderDistance& b)
+{
+  std::string s = "Mesh boundary <-> data border (fraction of the cloud bounding-box diagonal ";
+  s += fmt(b.diagonal) + ")\n";
+  s += line("boundary vertices", count(b.boundary_vertices));
+  s += line("border points", count(b.border_points));
+  s += line("point spacing", fmt(b.spacing));
+  if (!b.valid)
+    return s + line("error", b.error);
+  s += line("boundary -> border mean", fmt(b.boundary_to_border.mean));
+  s += line("boundary -> border p95", fmt(b.boundary_to_border.p95));
+  s += line("border -> boundary mean", fmt(b.border_to_boundary.mean));
+  s += line("border -> boundary p95", fmt(b.border_to_boundary.p95));
+  return s;
+}
+
 } // namespace eval
 } // namespace pcl_simplex

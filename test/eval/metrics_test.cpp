@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace pcl_simplex::eval;
@@ -291,4 +292,54 @@ TEST(Report, JsonHasTheDocumentedKeys)
   EXPECT_EQ(json.front(), '{');
   EXPECT_EQ(json.back(), '}');
   EXPECT_EQ(JsonObject::quote("a\"b\\c\n"), "\"a\\\"b\\\\c\\n\"");
+}
+
+TEST(Metrics, BoundaryVerticesAreThoseOfEdgesOfOneTriangle)
+{
+  const TriangleMesh square = planeGrid(-1, 1, -1, 1, 10, 10);
+  const std::vector<std::uint8_t> rim = pcl_simplex::boundaryVertices(square);
+  ASSERT_EQ(rim.size(), square.points.size());
+  for (std::size_t v = 0; v < rim.size(); ++v) {
+    const Vec3& p = square.points[v];
+    const bool on_edge = std::abs(std::abs(p.x) - 1.0) < 1e-12 || std::abs(std::abs(p.y) - 1.0) < 1e-12;
+    EXPECT_EQ(rim[v] != 0, on_edge) << "vertex " << v;
+  }
+  const std::vector<std::uint8_t> none = pcl_simplex::boundaryVertices(test::icosphere(2));
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
+}
+
+TEST(Metrics, BorderDistanceMeasuresHowFarTheRimIsFromTheBorderOfTheData)
+{
+  // A square sheet [-1, 1]^2 against grid samples (spacing h) of the same square: its rim lies on the
+  // border of the data. Against samples of [-0.8, 0.8]^2 the rim is 0.2 outside it (0.2 at the
+  // middle of a side, 0.2 sqrt(2) at a corner), and every border point is 0.2 from the rim.
+  const TriangleMesh sheet = planeGrid(-1, 1, -1, 1, 50, 50);
+  const double h = 0.02;
+  auto samples = [h](double half) {
+    std::vector<Vec3> c;
+    const int n = static_cast<int>(std::lround(2 * half / h));
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+        c.push_back({-half + i * h, -half + j * h, 0.0});
+    return c;
+  };
+  const BorderDistance same = borderDistance(samples(1.0), sheet, 2);
+  ASSERT_TRUE(same.valid) << same.error;
+  EXPECT_EQ(same.boundary_vertices, 200u);
+  EXPECT_GT(same.border_points, 150u);
+  EXPECT_NEAR(same.spacing * same.diagonal, h, 1e-9);
+  EXPECT_LT(same.boundary_to_border.mean * same.diagonal, 2 * h);
+  EXPECT_LT(same.border_to_boundary.mean * same.diagonal, 2 * h);
+
+  const BorderDistance inside = borderDistance(samples(0.8), sheet, 2);
+  ASSERT_TRUE(inside.valid) << inside.error;
+  const double there = inside.boundary_to_border.mean * inside.diagonal;
+  EXPECT_GT(there, 0.2 - 2 * h);
+  EXPECT_LT(there, 0.2 * std::sqrt(2.0));
+  EXPECT_NEAR(inside.border_to_boundary.mean * inside.diagonal, 0.2, 2 * h);
+
+  // A closed mesh has no rim to compare.
+  const BorderDistance closed = borderDistance(samples(1.0), test::icosphere(2), 2);
+  EXPECT_FALSE(closed.valid);
+  EXPECT_NE(closed.error.find("no boundary edge"), std::string::npos);
 }

@@ -78,6 +78,10 @@ struct TriangleMeshTopology
   }
 };
 
+/** \brief Per vertex of mesh: 1 when it lies on a boundary edge (an undirected edge of exactly one
+  * non-degenerate triangle). */
+std::vector<std::uint8_t> boundaryVertices(const TriangleMesh& mesh);
+
 /** \brief Topology of mesh: components, boundary edges and loops, non-manifold and inconsistently
   *  oriented edges, non-manifold vertices, orientability, Euler characteristic and genus. */
 TriangleMeshTopology checkTriangleMesh(const TriangleMesh& mesh);

@@ -91,6 +91,25 @@ struct CloudDistance
   double seconds = 0.0;
 };
 
+/** \brief Result of borderDistance(). Distances are divided by diagonal. */
+struct BorderDistance
+{
+  bool valid = false;
+  std::string error;
+  double diagonal = 0.0;           ///< bounding-box diagonal of the cloud, in input units
+  double spacing = 0.0;            ///< median nearest-neighbour distance of the cloud, divided by diagonal
+  std::size_t boundary_vertices = 0; ///< mesh vertices on a boundary edge
+  std::size_t border_points = 0;     ///< cloud points on the border of the data (findBorderPoints())
+  DistanceStatistics boundary_to_border; ///< from each boundary vertex to the nearest border point
+  DistanceStatistics border_to_boundary; ///< from each border point to the nearest boundary vertex
+};
+
+/** \brief How the open borders of mesh follow the border of the data (the paper's end contours):
+  * the vertices of the mesh's boundary edges against the cloud's border points (core
+  * findBorderPoints(), 32 neighbours), both ways. Invalid when either set is empty. */
+BorderDistance
+borderDistance(const std::vector<Vec3>& cloud, const TriangleMesh& mesh, int threads = 0);
+
 /** \brief Symmetric sampled distance metrics between a reconstruction and a reference mesh. */
 MeshComparison
 compareMeshes(const TriangleMesh& reconstruction, const TriangleMesh& reference,

@@ -78,6 +78,10 @@ toJson(const TopologyReport& topology);
 JsonObject
 toJson(const CloudDistance& distance);
 
+/** \brief JSON of a BorderDistance. */
+JsonObject
+toJson(const BorderDistance& border);
+
 /** \brief Comparison fields plus "topology": {...} when computed. */
 JsonObject
 toJson(const EvaluationReport& report);
@@ -93,6 +97,10 @@ formatTable(const TopologyReport& topology);
 /** \brief Human-readable table of a cloud-to-mesh distance. */
 std::string
 formatTable(const CloudDistance& distance);
+
+/** \brief Text table of a BorderDistance. */
+std::string
+formatTable(const BorderDistance& border);
 
 } // namespace eval
 } // namespace pcl_simplex
