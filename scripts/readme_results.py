@@ -108,6 +108,20 @@ the open face scan that a closed sphere cannot reach from outside):
 
 {table("out/bench/figure4.md")}
 """),
+        ("End contours (`scripts/figure4_contours.sh`)", lambda: f"""
+The paper's Figure 4 completed: where there is no data the fit opens holes and
+fits their contours to the border of the data (end contours). The face from the sheet along the
+scanner's rays and from the default start, and the bunny with its defaults; `pcl_simplex_evaluate
+-cloud -border` measures the mesh's boundary vertices against the data's border points, both ways:
+
+{table("bench/results/figure4_contours.md", keep_text=True)}
+
+![Figure 4: the face from the sheet start and from the default start](bench/results/figure4_contours.png)
+
+On the bunny the border points of the merged scans also lie where one scan's coverage ends on the
+surface of another (density steps, not openings), so "border -> boundary" is large there; its
+openings (under the base, as in its reference) lie 9 spacings from the border points on average.
+"""),
         ("Robustness (`scripts/robustness_sweep.sh`, one run per case)", lambda: f"""
 `pcl_simplex_perturb` adds Gaussian noise (σ = 0.25–1 % of the diagonal) or uniform outliers (1–10 %
 of the points in the box grown by 10 %), or 3 of the 10 bunny scans are dropped; inputs are the bunny
