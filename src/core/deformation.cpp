@@ -153,6 +153,7 @@ Deformer::computeReverseAttraction()
       }
     }
     assigned_step_ = steps_;
+    rebuilt_ = true;
     assignment_revision_ = mesh_.revision();
   }
   else {
@@ -225,6 +226,7 @@ Deformer::updateTargets(double radius)
                      params_.neighbors != targets_k_;
   requery_.clear();
   if (fresh) {
+    rebuilt_ = true;
     target_.assign(n, Vec3{0, 0, 0});
     found_.assign(n, 0);
     for (VertexId v : mesh_.vertices())
@@ -297,9 +299,11 @@ Deformer::step()
     return stepWith(fixed_threads_);
   const int threads = tuner_->next();
   const auto start = std::chrono::steady_clock::now();
+  rebuilt_ = false;
   const StepReport r = stepWith(threads);
-  tuner_->record(threads, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                 mesh_.numVertices());
+  if (!rebuilt_)
+    tuner_->record(threads, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                   mesh_.numVertices());
   return r;
 }
 

@@ -186,6 +186,9 @@ private:
   int threads_ = 1;       ///< threads of the current step
   int fixed_threads_ = 1; ///< threads from the parameters
   ThreadTuner* tuner_ = nullptr;
+  /** The current step rebuilt a cache from scratch (all targets, the points' assignment): its
+    *  time is not that of a typical step and is not given to the tuner. */
+  bool rebuilt_ = false;
   // Caches of connectivity, valid while mesh_.revision() equals their stamp.
   std::uint64_t topology_revision_ = 0;
   int neighborhood_rings_ = 0;
