@@ -1,3 +1,5 @@
+#include <chrono>
+#include <cstdio>
 #include <pcl_simplex/core/adaptation.h>
 #include <pcl_simplex/core/bounds.h>
 #include <pcl_simplex/core/builders.h>
@@ -9,6 +11,8 @@
 
 #include "voxel_grid.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,6 +20,10 @@
 #include <string>
 #include <unordered_map>
 #include <utility>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace pcl_simplex {
 
@@ -182,32 +190,61 @@ EnvelopeParams::validate() const
 }
 
 std::size_t
-decimate(SimplexMesh& mesh, std::size_t target)
+decimate(SimplexMesh& mesh, std::size_t target, int threads)
 {
   const std::size_t start = mesh.numVertices();
+  const int n_threads = detail::threadCount(threads);
   std::vector<double> area;
   std::vector<std::pair<double, DartId>> candidates;
+  std::vector<std::vector<std::pair<double, DartId>>> found(static_cast<std::size_t>(n_threads));
   std::vector<std::uint8_t> dirty;
   std::vector<FaceId> touched;
+  const auto cheaper = [](const auto& a, const auto& b) {
+    return a.first < b.first || (a.first == b.first && a.second < b.second);
+  };
   while (mesh.numVertices() > target) {
-    // Edges whose removal the faces' degrees forbid are left out: their four faces keep their
-    // degrees until one of them is dirty, and then the edge is skipped anyway.
-    area.assign(mesh.faceCapacity(), -1.0);
-    const auto areaOf = [&](FaceId f) {
-      double& a = area[f.idx()];
-      if (a < 0.0)
-        a = faceArea(mesh, f);
-      return a;
-    };
-    candidates.clear();
-    for (VertexId v : mesh.vertices())
-      for (int i = 0; i < 3; ++i) {
-        const DartId d = SimplexMesh::dart(v, i), e = mesh.twin(d);
-        if (d.idx() < e.idx() && removeEdgeKeepsDegrees(mesh, d))
-          candidates.emplace_back(areaOf(mesh.faceOf(d)) + areaOf(mesh.faceOf(e)), d);
+    // The candidates of a pass, gathered and sorted in parallel (the order is total: the same for
+    // any thread count). Edges whose removal the faces' degrees forbid are left out: their four
+    // faces keep their degrees until one of them is dirty, and then the edge is skipped anyway.
+    const long nf = static_cast<long>(mesh.faceCapacity());
+    const long nv = static_cast<long>(mesh.vertexCapacity());
+    area.assign(static_cast<std::size_t>(nf), 0.0);
+#pragma omp parallel num_threads(n_threads)
+    {
+#pragma omp for schedule(static)
+      for (long f = 0; f < nf; ++f)
+        if (mesh.isAlive(FaceId(static_cast<std::uint32_t>(f))))
+          area[static_cast<std::size_t>(f)] = faceArea(mesh, FaceId(static_cast<std::uint32_t>(f)));
+#ifdef _OPENMP
+      auto& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+#else
+      auto& mine = found[0];
+#endif
+      mine.clear();
+#pragma omp for schedule(static)
+      for (long v = 0; v < nv; ++v) {
+        if (!mesh.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+          continue;
+        for (int i = 0; i < 3; ++i) {
+          const DartId d = SimplexMesh::dart(VertexId(static_cast<std::uint32_t>(v)), i), e = mesh.twin(d);
+          if (d.idx() < e.idx() && removeEdgeKeepsDegrees(mesh, d))
+            mine.emplace_back(area[mesh.faceOf(d).idx()] + area[mesh.faceOf(e).idx()], d);
+        }
       }
-    std::sort(candidates.begin(), candidates.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first || (a.first == b.first && a.second < b.second); });
+    }
+    candidates.clear();
+    std::vector<std::size_t> bounds{0};
+    for (const auto& part : found) {
+      candidates.insert(candidates.end(), part.begin(), part.end());
+      bounds.push_back(candidates.size());
+    }
+    // Each thread sorts its part, then the parts are merged pairwise.
+#pragma omp parallel for schedule(static, 1) num_threads(n_threads)
+    for (long t = 0; t < static_cast<long>(found.size()); ++t)
+      std::sort(candidates.begin() + static_cast<long>(bounds[t]), candidates.begin() + static_cast<long>(bounds[t + 1]), cheaper);
+    for (std::size_t t = 1; t < found.size(); ++t)
+      std::inplace_merge(candidates.begin(), candidates.begin() + static_cast<long>(bounds[t]),
+                         candidates.begin() + static_cast<long>(bounds[t + 1]), cheaper);
     dirty.assign(mesh.faceCapacity(), 0);
     std::size_t removed = 0;
     for (const auto& cand : candidates) {
@@ -327,7 +364,7 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
     env.reason = std::string("the extracted surface is not a closed manifold: ") + e.what();
     return env;
   }
-  decimate(env.mesh, static_cast<std::size_t>(params.vertices));
+  decimate(env.mesh, static_cast<std::size_t>(params.vertices), params.threads);
   env.mesh.compact();
   const ValidationReport report = validate(env.mesh);
   if (!report.ok()) {

@@ -73,7 +73,8 @@ Envelope buildEnvelope(const std::vector<Vec3>& points, double spacing, const En
 
 /** \brief Remove edges (removeEdge(), topology kept) between the smallest faces until the mesh has
   *  at most target vertices or no edge can be removed; degrees are equalised by exchanges after
-  *  every removal. \return the number of vertices removed. */
-std::size_t decimate(SimplexMesh& mesh, std::size_t target);
+  *  every removal. Each pass's candidates are gathered and sorted on threads (0: OpenMP's default);
+  *  the removals themselves run in order on one. \return the number of vertices removed. */
+std::size_t decimate(SimplexMesh& mesh, std::size_t target, int threads = 1);
 
 } // namespace pcl_simplex
