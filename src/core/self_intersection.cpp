@@ -1,3 +1,4 @@
+#include <pcl_simplex/core/bounds.h>
 #include <pcl_simplex/core/bvh.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/self_intersection.h>
@@ -69,6 +70,9 @@ meshTrianglesIntersect(const TriangleMesh& mesh, std::uint32_t i, std::uint32_t 
 
 namespace {
 
+/** Fewest indexed triangles per thread for which the search builds one BVH per thread. */
+constexpr std::size_t kTrianglesPerBuildThread = 4096;
+
 /** The pairs (i, j) of valid triangles that intersect, i from queries and j from the BVH over
   * indexed; a pair found from both sides (both in queries and indexed) is kept once (i < j). */
 SelfIntersections
@@ -83,10 +87,36 @@ collectPairs(const TriangleMesh& mesh, const std::vector<std::uint32_t>& queries
     result.involved = std::move(involved);
     return result;
   }
-  TriangleBvh bvh;
-  bvh.build(mesh, indexed);
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
   const int n_threads = detail::threadCount(threads);
+  // One BVH per thread over a slab of the indexed triangles (cut along the longest axis of their
+  // box), built at the same time: the build is the serial part of a search.
+  const std::size_t parts = indexed.size() >= kTrianglesPerBuildThread * 2 && n_threads > 1
+                              ? std::min<std::size_t>(static_cast<std::size_t>(n_threads), indexed.size() / kTrianglesPerBuildThread)
+                              : 1;
+  std::vector<std::uint32_t> order = indexed;
+  if (parts > 1) {
+    Bounds box;
+    for (std::uint32_t t : order)
+      box.extend(mesh.points[mesh.triangles[t][0]]);
+    const Vec3 ext = box.max - box.min;
+    const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    const auto key = [&](std::uint32_t t) {
+      const Vec3& p = mesh.points[mesh.triangles[t][0]];
+      return axis == 0 ? p.x : (axis == 1 ? p.y : p.z);
+    };
+    for (std::size_t k = 1; k < parts; ++k)
+      std::nth_element(order.begin() + static_cast<long>((k - 1) * order.size() / parts),
+                       order.begin() + static_cast<long>(k * order.size() / parts), order.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  }
+  std::vector<TriangleBvh> forest(parts);
+#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(parts))
+  for (long k = 0; k < static_cast<long>(parts); ++k) {
+    const std::vector<std::uint32_t> slab(order.begin() + static_cast<long>(static_cast<std::size_t>(k) * order.size() / parts),
+                                          order.begin() + static_cast<long>(static_cast<std::size_t>(k + 1) * order.size() / parts));
+    forest[static_cast<std::size_t>(k)].build(mesh, slab);
+  }
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found;
   found.resize(static_cast<std::size_t>(n_threads));
   std::size_t pairs = 0;
   const std::int64_t n_queries = static_cast<std::int64_t>(queries.size());
@@ -111,7 +141,8 @@ collectPairs(const TriangleMesh& mesh, const std::vector<std::uint32_t>& queries
       const Vec3 lo = cwiseMin(cwiseMin(a, b), c) - margin;
       const Vec3 hi = cwiseMax(cwiseMax(a, b), c) + margin;
       candidates.clear();
-      bvh.overlappingTriangles(lo, hi, candidates);
+      for (const TriangleBvh& bvh : forest)
+        bvh.overlappingTriangles(lo, hi, candidates);
       for (std::uint32_t j : candidates) {
         if (j == i || (j < i && is_query[j] && is_indexed[i]))
           continue; // the pair is (or was) tested from j's side

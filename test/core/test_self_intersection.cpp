@@ -200,3 +200,27 @@ TEST(SelfIntersection, TouchingCandidatesCountsExactlyThePairsWithACandidate)
   EXPECT_EQ(BvhIntersectionFinder(2).intersectingTriangles(m, every), countSelfIntersections(m).involved);
   EXPECT_THROW(countSelfIntersectionsTouching(m, std::vector<std::uint8_t>(3, 1)), InvalidInputError);
 }
+
+TEST(SelfIntersection, OneBvhPerThreadFindsTheSamePairsAsOne)
+{
+  // Above 2 x 4096 triangles a two-thread search builds a BVH per thread over slabs of the mesh;
+  // the pairs must be those of the one-thread search over one BVH.
+  TriangleMesh m = test::icosphere(4, 1.0);
+  const TriangleMesh b = test::icosphere(4, 1.0, {0.7, 0.2, 0.1});
+  const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
+  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
+  for (auto t : b.triangles)
+    m.triangles.push_back({{t[0] + off, t[1] + off, t[2] + off}});
+  ASSERT_GT(m.triangles.size(), 2u * 4096u);
+  const SelfIntersections one = countSelfIntersections(m, 1e-9, 1, 1000000);
+  const SelfIntersections two = countSelfIntersections(m, 1e-9, 2, 1000000);
+  EXPECT_GT(one.pairs, 100u);
+  EXPECT_EQ(two.pairs, one.pairs);
+  EXPECT_EQ(two.involved, one.involved);
+  EXPECT_EQ(two.examples, one.examples);
+  std::vector<std::uint8_t> half(m.triangles.size(), 0);
+  for (std::size_t t = 0; t < half.size(); t += 2)
+    half[t] = 1;
+  EXPECT_EQ(countSelfIntersectionsTouching(m, half, 1e-9, 2).involved,
+            countSelfIntersectionsTouching(m, half, 1e-9, 1).involved);
+}
