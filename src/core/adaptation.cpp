@@ -72,9 +72,9 @@ arcLift(double r, double H)
   * other neighbours (6 vertices, degenerate ones skipped). The discrete H of a single vertex is
   * ill-conditioned where the vertex is nearly in its neighbour plane (e.g. a vertex recently
   * inserted on an edge: its height is the small arc sagitta), so one noisy value must not decide
-  * the height of a new vertex. */
+  * the height of a new vertex. gu and gw are vertexGeometry() of u and w. */
 double
-localMeanCurvature(const SimplexMesh& mesh, VertexId u, VertexId w)
+localMeanCurvature(const SimplexMesh& mesh, VertexId u, VertexId w, const VertexGeometry& gu, const VertexGeometry& gw)
 {
   std::array<VertexId, 6> ring{{u, w, VertexId(), VertexId(), VertexId(), VertexId()}};
   std::size_t count = 2;
@@ -86,7 +86,7 @@ localMeanCurvature(const SimplexMesh& mesh, VertexId u, VertexId w)
   std::array<double, 6> h{};
   std::size_t nh = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    const VertexGeometry g = vertexGeometry(mesh, ring[i]);
+    const VertexGeometry g = i == 0 ? gu : i == 1 ? gw : vertexGeometry(mesh, ring[i]);
     if ((g.flags & kDegenerateNeighbors) == 0 && std::isfinite(g.mean_curvature))
       h[nh++] = g.mean_curvature;
   }
@@ -408,7 +408,7 @@ edgeMidpointOnSurface(const SimplexMesh& mesh, DartId d)
   const Vec3 n = normalized(gu.normal + gw.normal);
   if (squaredNorm(n) == 0.0)
     return m;
-  const double H = localMeanCurvature(mesh, u, w);
+  const double H = localMeanCurvature(mesh, u, w, gu, gw);
   const Vec3 out = m + arcLift(0.5 * norm(pw - pu), H) * n;
   return isFinite(out) ? out : m;
 }
@@ -456,7 +456,7 @@ equalizeFaceDegrees(SimplexMesh& mesh, const std::vector<FaceId>& faces, std::si
     const Vec3 q2 = mesh.position(mesh.headOf(SimplexMesh::rotCw(e)));
     const VertexGeometry gp = vertexGeometry(mesh, p), gq = vertexGeometry(mesh, q);
     const Vec3 n = normalized(gp.normal + gq.normal);
-    const double H = localMeanCurvature(mesh, p, q);
+    const double H = localMeanCurvature(mesh, p, q, gp, gq);
     // Midpoint of the arc of curvature H between X and Y (flat midpoint when H = 0).
     auto arcMid = [&](const Vec3& X, const Vec3& Y) { return 0.5 * (X + Y) + arcLift(0.5 * norm(Y - X), H) * n; };
     const FaceId changed[4] = {mesh.faceOf(d), mesh.faceOf(e), mesh.faceOf(SimplexMesh::rotCcw(d)),

@@ -10,6 +10,7 @@
 #include <pcl_simplex/core/subdivision.h>
 
 #include "fit_stages.h"
+#include "point_statistics.h"
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +25,10 @@ namespace {
 
 /** k of the isolated-point test: the distance to the 8th nearest neighbour. */
 constexpr int kOutlierNeighbors = 8;
+/** estimateNoiseRatio()'s and medianPointSpacing()'s defaults (noise.h, missing_data.h). */
+constexpr int kNoiseNeighbors = 16;
+constexpr std::size_t kNoiseSamples = 2000;
+constexpr std::size_t kSpacingSamples = 4000;
 /** findBorderPoints()'s defaults (border_points.h): 32 neighbours, a gap of half their radius. */
 constexpr int kBorderNeighbors = 32;
 constexpr double kBorderRatio = 0.5;
@@ -90,18 +95,27 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
             ReconstructionResult& result, int threads)
 {
   FitData data;
+  // One R-tree over the points serves the isolated-point test, the spacing and the noise ratio
+  // (rebuilt only when isolated points were set aside).
+  requireFinitePoints(points, "reconstruction");
+  std::unique_ptr<PointRTree> tree;
   if (inputs.query != nullptr) {
     data.points = points;
     data.query = inputs.query;
   }
   else {
     if (params.data.outlier_factor > 0.0) {
-      const std::vector<std::uint8_t> isolated = findIsolatedPoints(points, kOutlierNeighbors, params.data.outlier_factor, threads);
+      checkIsolatedPointParameters(kOutlierNeighbors, params.data.outlier_factor);
+      tree = std::make_unique<PointRTree>(buildPointRTree(points));
+      const std::vector<std::uint8_t> isolated =
+        detail::findIsolatedPoints(points, *tree, kOutlierNeighbors, params.data.outlier_factor, threads);
       data.points.reserve(points.size());
       for (std::size_t i = 0; i < points.size(); ++i)
         if (!isolated[i])
           data.points.push_back(points[i]);
       result.removed_outliers = points.size() - data.points.size();
+      if (result.removed_outliers > 0)
+        tree.reset();
       if (data.points.size() < kMinFitPoints)
         throw InvalidInputError("only " + std::to_string(data.points.size()) +
                                 " points are left after setting isolated points aside, at least " +
@@ -114,9 +128,11 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
       throw InvalidInputError("the closest-point factory returned no index");
     data.query = data.owned.get();
   }
+  if (!tree)
+    tree = std::make_unique<PointRTree>(buildPointRTree(data.points));
   int k = params.data.neighbors;
   if (k == 0) {
-    result.noise_ratio = estimateNoiseRatio(data.points, 16, 2000, threads);
+    result.noise_ratio = detail::estimateNoiseRatio(data.points, *tree, kNoiseNeighbors, kNoiseSamples, threads);
     k = neighborsForNoise(result.noise_ratio);
   }
   k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
@@ -125,7 +141,7 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   data.diagonal = computeBounds(data.points).diagonal();
   if (!(data.diagonal > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");
-  data.spacing = medianPointSpacing(data.points);
+  data.spacing = detail::medianPointSpacing(data.points, *tree, kSpacingSamples);
   return data;
 }
 

@@ -4,6 +4,7 @@
 #include <pcl_simplex/core/triangulation.h>
 
 #include "point_rtree.h"
+#include "point_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,8 +20,15 @@ medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples)
   if (points.size() < 2)
     return 0.0;
   requireFinitePoints(points, "medianPointSpacing");
+  return detail::medianPointSpacing(points, detail::buildPointRTree(points), max_samples);
+}
+
+double
+detail::medianPointSpacing(const std::vector<Vec3>& points, const PointRTree& tree, std::size_t max_samples)
+{
+  if (points.size() < 2)
+    return 0.0;
   namespace bgi = boost::geometry::index;
-  const detail::PointRTree tree = detail::buildPointRTree(points);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, max_samples));
   std::vector<double> nearest;
   std::vector<detail::RTreeEntry> hit;

@@ -3,6 +3,7 @@
 
 #include "parallel.h"
 #include "point_rtree.h"
+#include "point_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +41,16 @@ estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_sampl
   if (points.size() <= static_cast<std::size_t>(k))
     return 0.0;
   requireFinitePoints(points, "noise ratio");
+  return detail::estimateNoiseRatio(points, detail::buildPointRTree(points), k, max_samples, threads);
+}
+
+double
+detail::estimateNoiseRatio(const std::vector<Vec3>& points, const PointRTree& tree, int k, std::size_t max_samples,
+                           int threads)
+{
+  if (points.size() <= static_cast<std::size_t>(k))
+    return 0.0;
   namespace bgi = boost::geometry::index;
-  const detail::PointRTree tree = detail::buildPointRTree(points);
   const std::size_t stride = std::max<std::size_t>(1, points.size() / max_samples);
   std::vector<std::size_t> samples;
   for (std::size_t i = 0; i < points.size(); i += stride)

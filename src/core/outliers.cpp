@@ -3,6 +3,7 @@
 
 #include "parallel.h"
 #include "point_rtree.h"
+#include "point_statistics.h"
 
 #include <algorithm>
 #include <iterator>
@@ -22,12 +23,21 @@ std::vector<std::uint8_t>
 findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor, int threads)
 {
   checkIsolatedPointParameters(k, factor);
+  if (points.size() <= static_cast<std::size_t>(k))
+    return std::vector<std::uint8_t>(points.size(), 0);
+  requireFinitePoints(points, "isolated points");
+  return detail::findIsolatedPoints(points, detail::buildPointRTree(points), k, factor, threads);
+}
+
+namespace detail {
+
+std::vector<std::uint8_t>
+findIsolatedPoints(const std::vector<Vec3>& points, const PointRTree& tree, int k, double factor, int threads)
+{
   std::vector<std::uint8_t> isolated(points.size(), 0);
   if (points.size() <= static_cast<std::size_t>(k))
     return isolated;
-  requireFinitePoints(points, "isolated points");
   namespace bgi = boost::geometry::index;
-  const detail::PointRTree tree = detail::buildPointRTree(points);
   const long n = static_cast<long>(points.size());
   std::vector<double> kth(points.size(), 0.0);
 #pragma omp parallel num_threads(detail::threadCount(threads))
@@ -52,5 +62,7 @@ findIsolatedPoints(const std::vector<Vec3>& points, int k, double factor, int th
     isolated[i] = kth[i] > limit ? 1 : 0;
   return isolated;
 }
+
+} // namespace detail
 
 } // namespace pcl_simplex
