@@ -12,6 +12,10 @@ namespace pcl_simplex {
 namespace {
 /** Weight of the newest step in the running mean: a load change shows within a few probes. */
 constexpr double kNewest = 0.3;
+/** All threads are chosen only when they take less than this share of one thread's time: two
+  * threads on an idle machine take about 0.6 of it, and one thread is the safe choice when a
+  * busy or stolen core makes the difference small (every wait for it can cost far more). */
+constexpr double kManyMargin = 0.8;
 } // namespace
 
 ThreadTuner::ThreadTuner(int max_threads) : many_(detail::threadCount(max_threads)) {}
@@ -23,7 +27,7 @@ ThreadTuner::best() const
     return 1;
   if (cost_[0] < 0.0 || cost_[1] < 0.0)
     return calibrated_ > 0 ? calibrated_ : many_;
-  return cost_[0] <= cost_[1] ? 1 : many_;
+  return cost_[1] < kManyMargin * cost_[0] ? many_ : 1;
 }
 
 void
@@ -49,7 +53,7 @@ ThreadTuner::calibrate()
   }
   std::sort(one, one + 3);
   std::sort(all, all + 3);
-  calibrated_ = one[1] <= all[1] ? 1 : many_; // medians: a persistent load shows in most runs
+  calibrated_ = all[2] < kManyMargin * one[1] ? many_ : 1; // all threads win even in their slowest run
 }
 
 int
@@ -59,7 +63,16 @@ ThreadTuner::next()
   probing_ = false;
   if (many_ <= 1)
     return 1;
-  // Time both first (skipping the very first step, which pays for the caches and the thread team).
+  // After a calibration that chose one thread, run one and try all at the first regular try;
+  // otherwise time both first (skipping the very first step, which pays for the caches and the
+  // thread team).
+  if (calibrated_ == 1 && cost_[1] < 0.0) {
+    if (steps_ < next_probe_)
+      return 1;
+    probing_ = true;
+    chosen_ = 1;
+    return many_;
+  }
   if (steps_ <= 1 || cost_[1] < 0.0)
     return many_;
   if (cost_[0] < 0.0)

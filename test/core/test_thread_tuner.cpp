@@ -40,3 +40,15 @@ TEST(ThreadTuner, RunsTheFasterChoiceAndTriesTheOtherRarely)
   EXPECT_EQ(simulate(single, 100, 1.0, 0.1), 0);
   EXPECT_EQ(single.best(), 1);
 }
+
+TEST(ThreadTuner, AllThreadsOnlyWhenClearlyFaster)
+{
+  // All threads barely faster (0.9 of one thread's time: a core shared with another process)
+  // keep one thread; clearly faster (0.6, an idle machine) take all.
+  ThreadTuner close(2);
+  simulate(close, 2000, 1.0, 0.9);
+  EXPECT_EQ(close.best(), 1);
+  ThreadTuner clear(2);
+  simulate(clear, 2000, 1.0, 0.6);
+  EXPECT_EQ(clear.best(), 2);
+}
