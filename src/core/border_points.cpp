@@ -4,7 +4,6 @@
 #include "parallel.h"
 #include "point_rtree.h"
 
-#include <iterator>
 #include <string>
 
 namespace pcl_simplex {
@@ -20,34 +19,26 @@ findBorderPoints(const std::vector<Vec3>& points, int k, double ratio, int threa
   if (points.size() <= static_cast<std::size_t>(k))
     return border;
   requireFinitePoints(points, "border points");
-  namespace bgi = boost::geometry::index;
   const detail::PointRTree tree = detail::buildPointRTree(points);
-  const long n = static_cast<long>(points.size());
-#pragma omp parallel num_threads(detail::threadCount(threads))
-  {
-    std::vector<detail::RTreeEntry> hit;
-#pragma omp for schedule(dynamic, 1024)
-    for (long i = 0; i < n; ++i) {
-      hit.clear();
-      const Vec3& p = points[static_cast<std::size_t>(i)];
-      tree.query(bgi::nearest(detail::toRTreePoint(p), static_cast<unsigned>(k + 1)), std::back_inserter(hit));
-      Vec3 centroid{0, 0, 0};
-      double mean = 0.0;
-      int count = 0;
-      for (const detail::RTreeEntry& e : hit) {
-        if (e.second == static_cast<std::uint32_t>(i))
-          continue;
-        centroid += points[e.second];
-        mean += norm(points[e.second] - p);
-        ++count;
-      }
-      if (count < 3 || !(mean > 0.0))
+  // The point itself is among its k + 1 nearest.
+  detail::forEachNearest(points, tree, k + 1, threads, [&](std::size_t i, const std::vector<detail::RTreeEntry>& hits) {
+    const Vec3& p = points[i];
+    Vec3 centroid{0, 0, 0};
+    double mean = 0.0;
+    int count = 0;
+    for (const detail::RTreeEntry& e : hits) {
+      if (e.second == static_cast<std::uint32_t>(i))
         continue;
-      centroid = centroid / static_cast<double>(count);
-      mean /= count;
-      border[static_cast<std::size_t>(i)] = norm(centroid - p) > ratio * mean ? 1 : 0;
+      centroid += points[e.second];
+      mean += norm(points[e.second] - p);
+      ++count;
     }
-  }
+    if (count < 3 || !(mean > 0.0))
+      return;
+    centroid = centroid / static_cast<double>(count);
+    mean /= count;
+    border[i] = norm(centroid - p) > ratio * mean ? 1 : 0;
+  });
   return border;
 }
 

@@ -6,7 +6,6 @@
 #include "point_statistics.h"
 
 #include <algorithm>
-#include <iterator>
 #include <string>
 
 namespace pcl_simplex {
@@ -37,23 +36,14 @@ findIsolatedPoints(const std::vector<Vec3>& points, const PointRTree& tree, int 
   std::vector<std::uint8_t> isolated(points.size(), 0);
   if (points.size() <= static_cast<std::size_t>(k))
     return isolated;
-  namespace bgi = boost::geometry::index;
-  const long n = static_cast<long>(points.size());
   std::vector<double> kth(points.size(), 0.0);
-#pragma omp parallel num_threads(detail::threadCount(threads))
-  {
-    std::vector<detail::RTreeEntry> hit;
-#pragma omp for schedule(dynamic, 1024)
-    for (long i = 0; i < n; ++i) {
-      hit.clear();
-      const Vec3& p = points[static_cast<std::size_t>(i)];
-      tree.query(bgi::nearest(detail::toRTreePoint(p), static_cast<unsigned>(k + 1)), std::back_inserter(hit));
-      double far = 0.0; // the query returns the point itself among its k + 1 nearest
-      for (const detail::RTreeEntry& e : hit)
-        far = std::max(far, norm(points[e.second] - p));
-      kth[static_cast<std::size_t>(i)] = far;
-    }
-  }
+  // The point itself is among its k + 1 nearest.
+  forEachNearest(points, tree, k + 1, threads, [&](std::size_t i, const std::vector<RTreeEntry>& hits) {
+    double far = 0.0;
+    for (const RTreeEntry& e : hits)
+      far = std::max(far, norm(points[e.second] - points[i]));
+    kth[i] = far;
+  });
   std::vector<double> sorted = kth;
   auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
   std::nth_element(sorted.begin(), mid, sorted.end());

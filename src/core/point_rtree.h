@@ -1,14 +1,17 @@
 // Internal to the core: a bulk-loaded Boost.Geometry R-tree over 3-D points with their indices,
-// shared by the vertex assignment of the data-to-mesh pull, the point spacing and the
-// isolated-point test. Not installed.
+// shared by the vertex assignment of the data-to-mesh pull, the point statistics and the border
+// points, and forEachNearest(), their per-point k-nearest loop. Not installed.
 #pragma once
 
 #include <pcl_simplex/core/types.h>
+
+#include "parallel.h"
 
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 
 #include <cstdint>
+#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -41,6 +44,27 @@ buildPointRTree(const std::vector<Vec3>& points, const std::vector<std::uint32_t
       entries.emplace_back(toRTreePoint(points[i]), static_cast<std::uint32_t>(i));
   }
   return PointRTree(entries.begin(), entries.end());
+}
+
+/** For every point i of points, on threads (0 = OpenMP's default): fn(i, hits) with hits its
+  * `count` nearest entries of tree (i itself among them when tree indexes points). */
+template <class Fn>
+void
+forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int count, int threads, Fn&& fn)
+{
+  namespace bgi = boost::geometry::index;
+  const long n = static_cast<long>(points.size());
+#pragma omp parallel num_threads(threadCount(threads))
+  {
+    std::vector<RTreeEntry> hits;
+#pragma omp for schedule(dynamic, 1024)
+    for (long i = 0; i < n; ++i) {
+      hits.clear();
+      tree.query(bgi::nearest(toRTreePoint(points[static_cast<std::size_t>(i)]), static_cast<unsigned>(count)),
+                 std::back_inserter(hits));
+      fn(static_cast<std::size_t>(i), hits);
+    }
+  }
 }
 
 } // namespace detail
