@@ -25,13 +25,6 @@ namespace {
 
 /** k of the isolated-point test: the distance to the 8th nearest neighbour. */
 constexpr int kOutlierNeighbors = 8;
-/** estimateNoiseRatio()'s and medianPointSpacing()'s defaults (noise.h, missing_data.h). */
-constexpr int kNoiseNeighbors = 16;
-constexpr std::size_t kNoiseSamples = 2000;
-constexpr std::size_t kSpacingSamples = 4000;
-/** findBorderPoints()'s defaults (border_points.h): 32 neighbours, a gap of half their radius. */
-constexpr int kBorderNeighbors = 32;
-constexpr double kBorderRatio = 0.5;
 /** A run has converged when the mean vertex-to-data distance changed by less than this fraction
   * over the last kResidualWindow steps... */
 constexpr double kResidualTolerance = 2e-3;

@@ -296,7 +296,7 @@ borderDistance(const std::vector<Vec3>& cloud, const TriangleMesh& mesh, int thr
   for (std::size_t v = 0; v < on_boundary.size(); ++v)
     if (on_boundary[v])
       boundary.push_back(mesh.points[v]);
-  const std::vector<std::uint8_t> on_border = findBorderPoints(finite, 32, 0.5, threads);
+  const std::vector<std::uint8_t> on_border = findBorderPoints(finite, kBorderNeighbors, kBorderRatio, threads);
   for (std::size_t i = 0; i < on_border.size(); ++i)
     if (on_border[i])
       border.push_back(finite[i]);

@@ -22,10 +22,14 @@
 
 namespace pcl_simplex {
 
+/** \brief findBorderPoints()'s defaults: 32 neighbours, a centroid shifted by half their mean distance. */
+constexpr int kBorderNeighbors = 32;
+constexpr double kBorderRatio = 0.5;
+
 /** \brief Per point: 1 when it lies on the border of the data (see the file documentation).
   * \param[in] k neighbours, 4 to 64 \param[in] ratio centroid displacement over mean neighbour distance, (0, 1)
   * \throw InvalidInputError on a non-finite point or a parameter out of range */
-std::vector<std::uint8_t> findBorderPoints(const std::vector<Vec3>& points, int k = 32, double ratio = 0.5,
+std::vector<std::uint8_t> findBorderPoints(const std::vector<Vec3>& points, int k = kBorderNeighbors, double ratio = kBorderRatio,
                                            int threads = 0);
 
 } // namespace pcl_simplex

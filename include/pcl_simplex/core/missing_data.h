@@ -21,11 +21,14 @@
 
 namespace pcl_simplex {
 
+/** \brief medianPointSpacing()'s default: the nearest neighbours of 4,000 sampled points. */
+constexpr std::size_t kSpacingSamples = 4000;
+
 /** \brief Median distance from a data point to its nearest other data point, over a deterministic
   *  sample of at most max_samples points (every k-th point).
   * \return 0 when fewer than 2 points are given or all sampled points coincide with others
   * \throw InvalidInputError when a point is not finite */
-double medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples = 4000);
+double medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples = kSpacingSamples);
 
 /** \brief Flags (indexed by face id, size faceCapacity()) of the live surface faces whose face
   *  point has no data point within max(max_distance, twice the face's sagitta), in connected

@@ -26,13 +26,18 @@
 
 namespace pcl_simplex {
 
+/** \brief estimateNoiseRatio()'s defaults: 16 neighbours at 2,000 sampled points. */
+constexpr int kNoiseNeighbors = 16;
+constexpr std::size_t kNoiseSamples = 2000;
+
 /** \brief Noise ratio of the data (see the file documentation), over a deterministic sample of at
   *  most max_samples points (every n-th point).
   * \param[in] points the data (finite)
   * \param[in] k neighbours of the plane fit, 3 to 64
   * \return 0 when there are at most k points or the spacing is 0 (all sampled points duplicated)
   * \throw InvalidInputError on a non-finite point, k out of range or max_samples = 0 */
-double estimateNoiseRatio(const std::vector<Vec3>& points, int k = 16, std::size_t max_samples = 2000, int threads = 0);
+double estimateNoiseRatio(const std::vector<Vec3>& points, int k = kNoiseNeighbors, std::size_t max_samples = kNoiseSamples,
+                          int threads = 0);
 
 /** \brief Number of nearest points the external force averages for a noise ratio: 4 up to 0.25,
   *  then 4 + 40 (ratio - 0.25), rounded, at most 32 (fitted to the measurements in the README).
