@@ -40,6 +40,20 @@ bruteForcePairs(const TriangleMesh& m, double eps)
   return count;
 }
 
+/** Two icospheres of radius 1 (separate vertex sets), the second centred at (0.7, 0.2, 0.1): they
+  * cross along a circle. */
+TriangleMesh
+overlappingSpheres(int level)
+{
+  TriangleMesh m = test::icosphere(level, 1.0);
+  const TriangleMesh b = test::icosphere(level, 1.0, {0.7, 0.2, 0.1});
+  const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
+  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
+  for (auto t : b.triangles)
+    m.triangles.push_back({{t[0] + off, t[1] + off, t[2] + off}});
+  return m;
+}
+
 } // namespace
 
 TEST(TriangleTriangle, CrossingTouchingAndDisjoint)
@@ -120,12 +134,7 @@ TEST(SelfIntersection, ClosedMeshesAreClean)
 TEST(SelfIntersection, OverlappingSpheresMatchBruteForce)
 {
   // Two spheres (separate vertex sets) overlapping: the BVH count equals the O(n^2) count.
-  TriangleMesh m = test::icosphere(2, 1.0);
-  const TriangleMesh b = test::icosphere(2, 1.0, {0.7, 0.2, 0.1});
-  const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
-  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
-  for (auto t : b.triangles)
-    m.triangles.push_back({{t[0] + off, t[1] + off, t[2] + off}});
+  const TriangleMesh m = overlappingSpheres(2);
   const double eps = 1e-9 * boundingBox(m).diagonal();
   const std::size_t expected = bruteForcePairs(m, eps);
   EXPECT_GT(expected, 20u); // the intersection curve is a circle crossing many faces
@@ -165,13 +174,8 @@ TEST(SelfIntersection, TouchingCandidatesCountsExactlyThePairsWithACandidate)
 {
   // Two overlapping spheres: with the triangles of the first sphere's upper half as candidates,
   // the count equals the O(n^2) count of intersecting pairs with at least one candidate, each once.
-  TriangleMesh m = test::icosphere(2, 1.0);
-  const std::uint32_t first = static_cast<std::uint32_t>(m.triangles.size());
-  const TriangleMesh b = test::icosphere(2, 1.0, {0.7, 0.2, 0.1});
-  const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
-  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
-  for (auto t : b.triangles)
-    m.triangles.push_back({{t[0] + off, t[1] + off, t[2] + off}});
+  const TriangleMesh m = overlappingSpheres(2);
+  const std::uint32_t first = static_cast<std::uint32_t>(test::icosphere(2, 1.0).triangles.size());
   std::vector<std::uint8_t> candidates(m.triangles.size(), 0);
   for (std::uint32_t t = 0; t < first; ++t)
     candidates[t] = m.points[m.triangles[t][0]][2] > 0.0 ? 1 : 0;
@@ -205,12 +209,7 @@ TEST(SelfIntersection, OneBvhPerThreadFindsTheSamePairsAsOne)
 {
   // Above 2 x 4096 triangles a two-thread search builds a BVH per thread over slabs of the mesh;
   // the pairs must be those of the one-thread search over one BVH.
-  TriangleMesh m = test::icosphere(4, 1.0);
-  const TriangleMesh b = test::icosphere(4, 1.0, {0.7, 0.2, 0.1});
-  const std::uint32_t off = static_cast<std::uint32_t>(m.points.size());
-  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
-  for (auto t : b.triangles)
-    m.triangles.push_back({{t[0] + off, t[1] + off, t[2] + off}});
+  const TriangleMesh m = overlappingSpheres(4);
   ASSERT_GT(m.triangles.size(), 2u * 4096u);
   const SelfIntersections one = countSelfIntersections(m, 1e-9, 1, 1000000);
   const SelfIntersections two = countSelfIntersections(m, 1e-9, 2, 1000000);
