@@ -1,5 +1,6 @@
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/thread_tuner.h>
 
 #include "parallel.h"
 #include "point_rtree.h"
@@ -75,6 +76,15 @@ Deformer::setParams(const DeformationParams& params)
   params_ = params;
   threads_ = detail::threadCount(params_.threads);
   fixed_threads_ = threads_;
+}
+
+void
+Deformer::setThreadTuner(ThreadTuner* tuner)
+{
+  tuner_ = tuner;
+  // The work outside the steps (and before the first) runs on the tuner's current choice.
+  if (tuner_ != nullptr && params_.threads == 0)
+    threads_ = tuner_->best();
 }
 
 void

@@ -150,7 +150,7 @@ public:
   }
   /** \brief Let tuner choose the threads of each step (when DeformationParams::threads is 0) and
     *  time the steps for it. Not owned; may be shared by the Deformers of one fit. */
-  void setThreadTuner(ThreadTuner* tuner) { tuner_ = tuner; }
+  void setThreadTuner(ThreadTuner* tuner);
   /** \brief The data for the reverse attraction set with setDataPoints (or nullptr). */
   const std::vector<Vec3>* dataPoints() const { return data_points_; }
 
