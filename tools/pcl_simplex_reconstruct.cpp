@@ -107,7 +107,8 @@ makeOptions(Settings& s)
           "8th-neighbour distance, 0 = keep all")
     .integer("-sor", s.sor, Range::closed(0, 1000), "K",
              "drop outliers first (pcl::StatisticalOutlierRemoval, K neighbours,\n1 standard deviation), 0 = off")
-    .integer("-threads", p.threads, Range::closed(0, 1024), "T", "OpenMP threads, 0 = all cores")
+    .integer("-threads", p.threads, Range::closed(0, 1024), "T",
+             "OpenMP threads, 0 = one thread or all, chosen by timing the deformation steps")
     .text("-start", s.start, "envelope|sphere|sheet",
           "initial mesh: the envelope of the data (its genus; a plane patch when the data\n"
           "encloses no volume), a sphere of -vertices vertices, or an open sheet draped over\n"
