@@ -16,6 +16,7 @@ add_executable(test_core
   core/test_topology_cut.cpp
   core/test_thread_tuner.cpp
   core/test_plane_start.cpp
+  core/test_along_rays.cpp
   core/test_untangle.cpp
   core/test_meshes.cpp
   core/test_point_triangle.cpp

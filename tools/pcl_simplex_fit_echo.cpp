@@ -48,10 +48,11 @@ fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_si
   const pcl_simplex::ReconstructionResult r = pcl_simplex::reconstructSurface(points, params, inputs);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const pcl_simplex::eval::CloudDistance d =
-      pcl_simplex::eval::cloudToMeshDistance(points, pcl_simplex::toTriangleMesh(r.mesh));
+      pcl_simplex::eval::cloudToMeshDistance(points, pcl_simplex::toTriangleMesh(
+        r.mesh, pcl_simplex::TriangulationMode::FaceFan, nullptr, {}, r.face_points));
   if (!out.empty()) {
     pcl::PolygonMesh pm;
-    pcl_simplex::toPolygonMesh(r.mesh, false, pm);
+    pcl_simplex::toPolygonMesh(r.mesh, false, pm, {}, r.face_points);
     if (!pcl_simplex::tools::saveMeshAtomically(out, pm))
       throw std::runtime_error("cannot write " + out);
   }

@@ -244,6 +244,7 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
         print_info("  organized %u x %u cloud: pinhole projection fits, O(1) closest point\n", cloud->width,
                    cloud->height);
         simplex.setClosestPointQuery(std::move(organized));
+        simplex.setPinholeView(true);
       }
       else
         print_info("  organized cloud, no pinhole fit: kd-tree closest point\n");
@@ -302,7 +303,8 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
                r.untangled.passes, r.untangled.final_triangles);
   if (p.cleanup.untangle_passes == 0) {
     const std::vector<std::uint8_t> flags =
-      pcl_simplex::BvhIntersectionFinder(p.threads).intersectingTriangles(pcl_simplex::toTriangleMesh(r.mesh));
+      pcl_simplex::BvhIntersectionFinder(p.threads).intersectingTriangles(pcl_simplex::toTriangleMesh(
+        r.mesh, pcl_simplex::TriangulationMode::FaceFan, nullptr, {}, r.face_points));
     crossing = static_cast<std::size_t>(std::count(flags.begin(), flags.end(), std::uint8_t(1)));
     print_info("  self-intersecting triangles: %zu (-untangle 0: not removed)\n", crossing);
   }
@@ -311,7 +313,9 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
                r.envelope.genus, r.envelope.components, r.envelope.voxel, r.envelope.closing_radius);
   else if (r.start == pcl_simplex::InitialShape::Sheet)
     print_info("  started from an open sheet draped over the data %s\n",
-               r.sheet == pcl_simplex::SheetView::Sensor ? "along the rays from the viewpoint"
+               r.face_points == pcl_simplex::FacePoints::Centroid
+                 ? "along the rays from the viewpoint, fitted along them (a height field over the image)"
+               : r.sheet == pcl_simplex::SheetView::Sensor ? "along the rays from the viewpoint"
                                                          : "along the normal of its principal plane");
   else if (r.start == pcl_simplex::InitialShape::Plane)
     print_info("  started from a plane patch over the data%s%s\n",

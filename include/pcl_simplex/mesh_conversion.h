@@ -17,9 +17,10 @@ namespace pcl_simplex {
   *            false: triangles (each face a fan around a point on the surface, TriangulationMode::FaceFan)
   * \param[out] output the polygon mesh (its header is kept)
   * \param[in] omit_faces optional per-face flags of faces to leave out (ReconstructionResult::omittedFaces());
-  *            vertices used by omitted faces only are dropped */
+  *            vertices used by omitted faces only are dropped
+  * \param[in] face_points the fans' face points (ReconstructionResult::face_points) */
 void toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
-                   FaceProperty<std::uint8_t> omit_faces = {});
+                   FaceProperty<std::uint8_t> omit_faces = {}, FacePoints face_points = FacePoints::OnSurface);
 
 /** \brief Triangle mesh of a PolygonMesh (polygons fanned into triangles, NaN vertices rejected).
   * \throw InvalidInputError when the cloud has no x/y/z fields, a polygon index is out of range, or a

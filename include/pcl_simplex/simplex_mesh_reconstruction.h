@@ -162,6 +162,12 @@ public:
     *  organized range image (pcl_simplex::io::makeCylindricalClosestPoint / makePinholeClosestPoint).
     *  It must index the same finite input points; nullptr restores the default. */
   inline void setClosestPointQuery(std::shared_ptr<const pcl_simplex::ClosestPointQuery> query) { query_ = std::move(query); }
+  /** \brief The input is one range image of a pinhole camera at its sensor_origin_ (e.g. an organized
+    *  cloud makePinholeClosestPoint() fits): when it encloses no volume the fit starts from the sheet
+    *  over the camera's directions and moves along its rays, so the result cannot cross itself
+    *  (ReconstructionInputs::pinhole_view). Default false. */
+  inline void setPinholeView(bool pinhole) { pinhole_view_ = pinhole; }
+  inline bool getPinholeView() const { return pinhole_view_; }
   /** \brief Called after every iteration; returning false cancels (the current mesh is output). */
   inline void setProgressCallback(ProgressCallback cb)
   {
@@ -204,6 +210,7 @@ private:
   bool output_polygons_ = false;
   std::shared_ptr<pcl_simplex::SimplexMesh> initial_;
   std::shared_ptr<const pcl_simplex::ClosestPointQuery> query_;
+  bool pinhole_view_ = false;
   ProgressCallback progress_;
   pcl_simplex::ProgressCallback progress_info_;
   pcl_simplex::ReconstructionResult result_;

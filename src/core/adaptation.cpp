@@ -107,7 +107,8 @@ addUnique(std::vector<FaceId>& list, FaceId f)
 
 /** splitFace() that also reports the faces whose cycles changed. */
 std::vector<VertexId>
-splitFaceImpl(SimplexMesh& mesh, FaceId f, bool equalize, std::vector<FaceId>& touched, std::size_t& exchanges)
+splitFaceImpl(SimplexMesh& mesh, FaceId f, SplitPlacement placement, bool equalize, std::vector<FaceId>& touched,
+              std::size_t& exchanges)
 {
   if (!mesh.isAlive(f) || mesh.isBoundary(f))
     return {};
@@ -165,8 +166,12 @@ splitFaceImpl(SimplexMesh& mesh, FaceId f, bool equalize, std::vector<FaceId>& t
   }
   const DartId a = darts[best], b = darts[(best + j) % k];
   const FaceId ga = mesh.faceOf(mesh.twin(a)), gb = mesh.faceOf(mesh.twin(b));
-  const Vec3 pa = edgeMidpointOnSurface(mesh, a);
-  const Vec3 pb = edgeMidpointOnSurface(mesh, b);
+  auto midpoint = [&](DartId d) {
+    return placement == SplitPlacement::Chord ? 0.5 * (mesh.position(SimplexMesh::vertexOf(d)) + mesh.position(mesh.headOf(d)))
+                                              : edgeMidpointOnSurface(mesh, d);
+  };
+  const Vec3 pa = midpoint(a);
+  const Vec3 pb = midpoint(b);
   const DartId xy = insertEdge(mesh, a, b, pa, pb);
   PCL_SIMPLEX_CHECK(xy.isValid(), "splitFace: insertEdge refused a valid cut of face " + std::to_string(f.idx()));
   const VertexId x = SimplexMesh::vertexOf(xy), y = mesh.headOf(xy);
@@ -418,7 +423,7 @@ splitFace(SimplexMesh& mesh, FaceId f, bool equalize)
 {
   std::vector<FaceId> touched;
   std::size_t exchanges = 0;
-  return splitFaceImpl(mesh, f, equalize, touched, exchanges);
+  return splitFaceImpl(mesh, f, SplitPlacement::Surface, equalize, touched, exchanges);
 }
 
 std::size_t
@@ -483,7 +488,7 @@ equalizeFaceDegrees(SimplexMesh& mesh, const std::vector<FaceId>& faces, std::si
 
 RefineResult
 refine(SimplexMesh& mesh, const std::vector<double>& criterion, double threshold, std::size_t max_vertices,
-       const RefinementRegion& region)
+       const RefinementRegion& region, SplitPlacement placement)
 {
   if (std::isnan(threshold))
     throw InvalidInputError("refine: threshold is NaN");
@@ -512,7 +517,8 @@ refine(SimplexMesh& mesh, const std::vector<double>& criterion, double threshold
       break;
     }
     touched.clear();
-    const std::vector<VertexId> added = splitFaceImpl(mesh, f, true, touched, result.exchanges);
+    const std::vector<VertexId> added =
+      splitFaceImpl(mesh, f, placement, placement == SplitPlacement::Surface, touched, result.exchanges);
     if (added.empty())
       continue;
     ++result.faces_split;

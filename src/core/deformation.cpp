@@ -37,6 +37,8 @@ void
 DeformationParams::validate() const
 {
   requireInRange(alpha, 0.0, 1.0, true, "alpha");
+  if (along_rays && !isFinite(ray_origin))
+    throw InvalidInputError("the rays' origin is not finite");
   requireInRange(beta, 0.0, 1.0, false, "beta");
   // Below 0.1 the scheme keeps over 90 % of the velocity: oscillations no longer decay within
   // practical iteration counts and the mesh drifts (measured in the stability test).
@@ -469,6 +471,20 @@ Deformer::stepWith(int threads)
     external_[v] = f_ext;
 
     Vec3 disp = keep * velocity[v] + (params_.alpha * alpha_weight[v]) * f_int + (params_.beta * beta_weight[v]) * f_ext;
+    if (params_.along_rays) {
+      // Along the ray, to where it meets the tangent plane moved by the displacement: the surface
+      // moves along its normal as the forces say, and their tangential part, which would slide a
+      // steep face along the rays without end, is dropped. Never past half the way to the ray's
+      // origin: a vertex behind the viewpoint would turn its faces inside out.
+      const Vec3 out = p - params_.ray_origin;
+      const double depth = norm(out);
+      if (depth > 0.0 && !degenerate) {
+        const Vec3 ray = out / depth;
+        disp = std::max(dot(disp, nrm) * dot(nrm, ray), -0.5 * depth) * ray;
+      }
+      else
+        disp = Vec3{0, 0, 0};
+    }
     const double len = norm(disp);
     const double bound = params_.max_step * std::min(edge, kMaxStepOverReferenceEdge * reference_edge_);
     if (len > bound) {

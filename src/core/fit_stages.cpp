@@ -153,6 +153,10 @@ deformationParams(const FitContext& fit, const Run& run)
   dp.distance = run.distance;
   dp.neighbors = fit.data.neighbors;
   dp.threads = fit.params.threads;
+  if (fit.ray_origin) {
+    dp.along_rays = true;
+    dp.ray_origin = *fit.ray_origin;
+  }
   return dp;
 }
 
@@ -232,6 +236,7 @@ untangleMesh(FitContext& fit, const IntersectionFinder* intersections)
   const BvhIntersectionFinder bvh(fit.threads());
   UntangleParams up;
   up.passes = fit.params.cleanup.untangle_passes;
+  up.ray_origin = fit.ray_origin;
   return untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
 }
 
@@ -302,7 +307,8 @@ openSheetGaps(FitContext& fit)
   // is over a gap or a depth step (the face's own sagitta is allowed for by facesAwayFromData).
   const double max_distance = std::max(c.open_missing * fit.data.spacing, 0.25 * meanEdgeLength(fit.mesh));
   const std::vector<std::uint8_t> away =
-    facesAwayFromData(fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region));
+    facesAwayFromData(fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), 0.0,
+                      fit.facePoints());
   if (std::find(away.begin(), away.end(), std::uint8_t(1)) == away.end())
     return 0;
   return openZones(fit.mesh, away).holes;
@@ -355,7 +361,9 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
   run.stage = 3;
   const double threshold = p.refinement.threshold * fit.initial_face_area;
   const DeformationParams dp = deformationParams(fit, run);
-  int cycles_left = p.coarsening.threshold > 0.0 ? p.coarsening.cycles : 0;
+  // A sheet fitted along rays is not coarsened: a removed edge merges two faces whose images make a
+  // non-convex one, and its fan may then cross its neighbours' (SplitPlacement::Chord).
+  int cycles_left = p.coarsening.threshold > 0.0 && !fit.ray_origin ? p.coarsening.cycles : 0;
   double cycle_total = -1.0; // total criterion when the last coarsening cycle started (-1: none yet)
   for (int pass = 0; pass < p.refinement.passes && !fit.cancelled; ++pass) {
     // At the vertex budget: coarsen flat, well-fitted regions (while cycles are left) to free
@@ -378,7 +386,8 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
       ++result.coarsening_cycles;
       criterion = currentCriterion(fit, dp);
     }
-    const RefineResult rr = refine(fit.mesh, criterion, threshold, fit.budget);
+    const RefineResult rr = refine(fit.mesh, criterion, threshold, fit.budget, {},
+                                   fit.ray_origin ? SplitPlacement::Chord : SplitPlacement::Surface);
     if (rr.faces_split == 0)
       break;
     ++result.refinement_passes;
@@ -399,21 +408,31 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
   if (fit.cancelled)
     return;
   const CleanupParams& c = fit.params.cleanup;
-  if (c.untangle_passes > 0)
+  // A sheet fitted along a view's rays crosses itself only where its faces span what the camera did
+  // not see (depth steps, gaps): the opening removes those faces, so it comes first there.
+  const bool open_first = fit.ray_origin.has_value();
+  if (c.untangle_passes > 0 && !open_first)
     result.untangled = untangleMesh(fit, intersections);
   if (c.open_missing > 0.0 && fit.data.spacing > 0.0) {
     const double max_distance = c.open_missing * fit.data.spacing;
     const std::vector<std::uint8_t> away = facesAwayFromData(
-        fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), c.void_ratio * max_distance);
+        fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), c.void_ratio * max_distance,
+        fit.facePoints());
     if (std::find(away.begin(), away.end(), std::uint8_t(1)) != away.end()) {
       const ZoneOpening z = openZones(fit.mesh, away);
       result.end_contours = z.holes;
       result.opened_faces = z.faces_removed;
       result.zones_kept_closed = z.kept_closed;
-      if (z.holes > 0 && c.contour_iterations > 0)
-        fitContours(fit, intersections, result);
+      // Contours move within the surface, across their edges: not along rays. A sheet fitted along
+      // them keeps the border the opening gave it.
+      if (z.holes > 0 && c.contour_iterations > 0 && !open_first) {
+        fitContours(fit, intersections, result); // untangles after the contours moved
+        return;
+      }
     }
   }
+  if (c.untangle_passes > 0 && open_first)
+    result.untangled = untangleMesh(fit, intersections);
 }
 
 std::vector<Vec3>

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <future>
+#include <optional>
 #include <memory>
 #include <vector>
 
@@ -69,6 +70,11 @@ struct FitContext
   double mean_distance = 0.0, max_distance = 0.0;
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now(); ///< when the fit began
   WorkTally work;
+  /** Vertices move along the rays from this viewpoint only (DeformationParams::along_rays): set for
+    * a sheet laid over a single view's directions. */
+  std::optional<Vec3> ray_origin;
+  /** The output's face points: centroids for a sheet fitted along rays (FacePoints::Centroid). */
+  FacePoints facePoints() const { return ray_origin ? FacePoints::Centroid : FacePoints::OnSurface; }
   /** dataBorder() when it was started before the fit (on another core while the envelope is built). */
   std::shared_future<std::vector<Vec3>> border;
 };

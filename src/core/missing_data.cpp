@@ -50,7 +50,7 @@ detail::medianPointSpacing(const std::vector<Vec3>& points, const PointRTree& tr
 
 std::vector<std::uint8_t>
 facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double max_distance,
-                  std::size_t min_region, double void_distance)
+                  std::size_t min_region, double void_distance, FacePoints face_points)
 {
   if (!std::isfinite(max_distance) || !(max_distance > 0.0))
     throw InvalidInputError("facesAwayFromData: max distance = " + std::to_string(max_distance) +
@@ -66,7 +66,7 @@ facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double
   for (FaceId f : mesh.faces())
     if (!mesh.isBoundary(f)) {
       faces.push_back(f);
-      const Vec3 c = facePoint(mesh, f);
+      const Vec3 c = face_points == FacePoints::Centroid ? faceCentroid(mesh, f) : facePoint(mesh, f);
       points.push_back(c);
       // The face point of a face lying on curved data is off it by the face's sagitta,
       // radius^2 |H| / 2 over a sphere of curvature H; twice that is still on the data.

@@ -100,8 +100,9 @@ enclosingSphere(const std::vector<Vec3>& points, int vertices)
 
 namespace {
 
-/** The given mesh, else the shape asked for: the envelope of the data (a plane patch when the data
-  * encloses no volume), a sphere or a plane patch. */
+/** The given mesh, else the shape asked for: the envelope of the data (when the data encloses no
+  * volume, a plane patch, or the sheet over the camera's directions for a pinhole range image), a
+  * sphere, a plane patch or a sheet. */
 SimplexMesh
 initialMesh(const detail::FitData& data, const ReconstructionParams& params, const ReconstructionInputs& inputs,
             ReconstructionResult& result, int threads)
@@ -113,13 +114,15 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
     result.start = InitialShape::Plane;
     return planeOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)));
   };
-  if (params.approach.start == InitialShape::Plane)
-    return plane();
-  if (params.approach.start == InitialShape::Sheet) {
+  auto sheet = [&]() {
     result.start = InitialShape::Sheet;
     return sheetOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)), inputs.viewpoint,
                            &result.sheet);
-  }
+  };
+  if (params.approach.start == InitialShape::Plane)
+    return plane();
+  if (params.approach.start == InitialShape::Sheet)
+    return sheet();
   if (params.approach.start == InitialShape::Envelope) {
     EnvelopeParams ep = params.approach.envelope;
     ep.vertices = std::max(20, std::min(ep.vertices, params.max_vertices / 2));
@@ -137,9 +140,10 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
                                " vertices to hold its topology, above max vertices";
     result.envelope.ok = false;
     result.envelope.mesh = SimplexMesh();
-    // Data that encloses no volume (a single view, a flat object) starts from a plane.
+    // Data that encloses no volume (a single view, a flat object) starts from a plane, or from the
+    // sheet over the camera's directions when the points are a pinhole range image.
     if (!encloses)
-      return plane();
+      return inputs.pinhole_view ? sheet() : plane();
   }
   result.start = InitialShape::Sphere;
   return enclosingSphere(data.points, params.approach.initial_vertices);
@@ -192,6 +196,10 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   fit.border = border;
+  if (result.start == InitialShape::Sheet && result.sheet == SheetView::Sensor && inputs.pinhole_view) {
+    fit.ray_origin = inputs.viewpoint;
+    result.face_points = FacePoints::Centroid;
+  }
   fit.started = fit_start;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;

@@ -79,8 +79,11 @@ outputVertices(const SimplexMesh& mesh, FaceProperty<std::uint8_t> omit_faces)
 
 TriangleMesh
 toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std::uint32_t>* hole_vertices,
-               FaceProperty<std::uint8_t> omit_faces)
+               FaceProperty<std::uint8_t> omit_faces, FacePoints face_points)
 {
+  const auto point = [&](FaceId f) {
+    return face_points == FacePoints::Centroid ? faceCentroid(mesh, f) : facePoint(mesh, f);
+  };
   TriangleMesh out;
   if (hole_vertices)
     hole_vertices->clear();
@@ -97,7 +100,7 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
       if (!isOutputFace(mesh, f, omit_faces))
         continue;
       const std::uint32_t c = static_cast<std::uint32_t>(out.points.size());
-      out.points.push_back(facePoint(mesh, f));
+      out.points.push_back(point(f));
       const DartId start = mesh.faceDart(f);
       DartId d = start;
       do {
@@ -120,7 +123,7 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
       out.points.push_back(faceCentroid(mesh, f));
     }
     else
-      out.points.push_back(facePoint(mesh, f));
+      out.points.push_back(point(f));
   }
   for (VertexId v : mesh.vertices())
     out.triangles.push_back({index[mesh.vertexFace(v, 0).idx()], index[mesh.vertexFace(v, 1).idx()],

@@ -70,7 +70,9 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
   if (params.rings < 0 || params.rings > 32)
     throw InvalidInputError("untangle rings = " + std::to_string(params.rings) + ", expected 0 to 32");
   UntangleReport report;
-  std::vector<std::uint8_t> crossing = finder.intersectingTriangles(toTriangleMesh(mesh));
+  const FacePoints face_points = params.ray_origin ? FacePoints::Centroid : FacePoints::OnSurface;
+  const auto triangles = [&]() { return toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, {}, face_points); };
+  std::vector<std::uint8_t> crossing = finder.intersectingTriangles(triangles());
   report.initial_triangles = report.final_triangles = countFlags(crossing);
   if (report.initial_triangles == 0 || params.passes == 0)
     return report;
@@ -112,6 +114,10 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
         const VertexId v = patch[k];
         const Vec3 c = (pos[mesh.neighbor(v, 0).idx()] + pos[mesh.neighbor(v, 1).idx()] + pos[mesh.neighbor(v, 2).idx()]) / 3.0;
         smoothed[k] = 0.5 * (pos[v.idx()] + c);
+        if (params.ray_origin) {
+          const Vec3 ray = normalized(pos[v.idx()] - *params.ray_origin);
+          smoothed[k] = pos[v.idx()] + dot(smoothed[k] - pos[v.idx()], ray) * ray;
+        }
       }
       for (std::size_t k = 0; k < patch.size(); ++k)
         pos[patch[k].idx()] = smoothed[k];
@@ -119,7 +125,7 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
     ++report.passes;
     // Only triangles of faces around the patch moved (a face's point depends on its vertices'
     // normals, so on their neighbours too); crossings of the others were all in the patch.
-    crossing = finder.intersectingTriangles(toTriangleMesh(mesh), trianglesNear(mesh, patch));
+    crossing = finder.intersectingTriangles(triangles(), trianglesNear(mesh, patch));
     report.final_triangles = countFlags(crossing);
   }
   return report;

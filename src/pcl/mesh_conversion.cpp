@@ -8,8 +8,8 @@
 namespace pcl_simplex {
 
 void
-toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
-              FaceProperty<std::uint8_t> omit_faces)
+toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output, FaceProperty<std::uint8_t> omit_faces,
+              FacePoints face_points)
 {
   pcl::PointCloud<pcl::PointXYZ> cloud;
   output.polygons.clear();
@@ -35,7 +35,7 @@ toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
     }
   }
   else {
-    const TriangleMesh t = toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, omit_faces);
+    const TriangleMesh t = toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, omit_faces, face_points);
     cloud.reserve(t.points.size());
     for (const Vec3& p : t.points)
       cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)));

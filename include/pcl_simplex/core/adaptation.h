@@ -223,6 +223,18 @@ struct RefineResult
   bool vertex_limit_reached = false;  ///< a candidate was left because of max_vertices
 };
 
+/** \brief Where refine() puts what it adds. */
+enum class SplitPlacement
+{
+  /** New vertices with edgeMidpointOnSurface(), face degrees equalised by exchanges (splitFace()
+    * with equalize), which move the exchanged edges' endpoints sideways. */
+  Surface,
+  /** New vertices at the edges' midpoints and no exchange: no vertex moves, so a mesh whose vertices
+    * move only along a view's rays (DeformationParams::along_rays) keeps every face's image over the
+    * view convex, and the mesh a height field over it. */
+  Chord
+};
+
 /** \brief One refinement pass: split every face of region whose criterion exceeds threshold, in
   * decreasing criterion order, with splitFace(). criterion is by face slot at call time (stale after
   * the first split): faces changed earlier in the same pass (split, across a split, touched by an
@@ -231,7 +243,7 @@ struct RefineResult
   * Terminates: at most one split per candidate face; over passes, faces shrink and max_vertices caps
   * the total. */
 RefineResult refine(SimplexMesh& mesh, const std::vector<double>& criterion, double threshold, std::size_t max_vertices,
-                    const RefinementRegion& region = {});
+                    const RefinementRegion& region = {}, SplitPlacement placement = SplitPlacement::Surface);
 
 /** \brief Optional coarsening pass (removeEdge) in flat, well-fitted regions: removes edges whose two
   * side faces are in region, are surface faces, and satisfy c_1 + c_2 < threshold (hysteresis: the

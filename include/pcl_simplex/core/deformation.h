@@ -92,6 +92,13 @@ struct DeformationParams
   /** \brief Steps between exact re-assignments of data points to their nearest vertex, >= 1 (in
     *  between, each assignment follows its vertex by greedy descent on the mesh). */
   int reassign_every = 50;
+  /** \brief Move every vertex only along the ray from ray_origin through it. A mesh over a single
+    *  view's directions (sheetOverPoints(), SheetView::Sensor) then stays a height field over them
+    *  and cannot cross itself: two triangles that cross share a point, whose ray would meet the
+    *  mesh twice. The mesh's image over the view is kept as it is; the view's depths are fitted. */
+  bool along_rays = false;
+  /** \brief The rays' common origin (the sensor's viewpoint) when along_rays is set. */
+  Vec3 ray_origin{0, 0, 0};
   /** \brief OpenMP threads of the step's parallel loops, >= 0; 0 = OpenMP's default, or the choice
     *  of a ThreadTuner when one is set (Deformer::setThreadTuner()). */
   int threads = 0;

@@ -15,6 +15,7 @@
 
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/simplex_mesh.h>
+#include <pcl_simplex/core/triangulation.h>
 
 #include <cstdint>
 #include <vector>
@@ -45,10 +46,12 @@ double medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_sampl
   *  Poisson sample of median spacing s, the chance that a given spot has no point within k s is
   *  2^(-k^2) (k = 3: 1/512, k = 5: 3e-8).
   * \param[in] void_distance 0 (off) or a distance above max_distance (typically 5 median spacings)
+  * \param[in] face_points the point that stands for each face: the output's (toTriangleMesh())
   * \throw InvalidInputError when max_distance is not positive and finite, or void_distance is
   *  negative or NaN */
 std::vector<std::uint8_t> facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data,
                                             double max_distance, std::size_t min_region = 3,
-                                            double void_distance = 0.0);
+                                            double void_distance = 0.0,
+                                            FacePoints face_points = FacePoints::OnSurface);
 
 } // namespace pcl_simplex

@@ -31,6 +31,7 @@
 #include <pcl_simplex/core/envelope.h>
 #include <pcl_simplex/core/plane_start.h>
 #include <pcl_simplex/core/simplex_mesh.h>
+#include <pcl_simplex/core/triangulation.h>
 #include <pcl_simplex/core/untangle.h>
 
 #include <functional>
@@ -246,6 +247,12 @@ struct ReconstructionInputs
   /** \brief Where the sensor was, in the points' frame (PCL's sensor_origin_; the origin for clouds
     *  in the camera's frame): an open start is laid out over the directions it sees. */
   Vec3 viewpoint{0, 0, 0};
+  /** \brief The points are one range image of a pinhole camera at viewpoint (an organized cloud
+    *  the projection fits): every ray from it meets the seen surface once. Data that encloses no
+    *  volume then starts from the sheet over the camera's directions (else a plane patch), and a
+    *  sheet so laid out is fitted along the rays: it stays a height field over the image and cannot
+    *  cross itself (DeformationParams::along_rays, SplitPlacement::Chord, FacePoints::Centroid). */
+  bool pinhole_view = false;
 };
 
 /** \brief Result of reconstructSurface(). */
@@ -283,6 +290,9 @@ struct ReconstructionResult
   InitialShape start = InitialShape::Sphere;
   /** \brief With InitialShape::Sheet: how the sheet was laid out. */
   SheetView sheet = SheetView::Plane;
+  /** \brief The face points the output's triangles must use (toTriangleMesh()): Centroid for a sheet
+    *  fitted along a pinhole view's rays, whose crossings were removed for those. */
+  FacePoints face_points = FacePoints::OnSurface;
   /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
   Envelope envelope;
   /** \brief Wall-clock seconds of each stage, in the order they ran. */

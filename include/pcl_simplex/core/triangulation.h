@@ -30,6 +30,17 @@ enum class TriangulationMode
   Dual     ///< one triangle per simplex vertex (the dual triangulation)
 };
 
+/** \brief Where toTriangleMesh() puts the point of each face. */
+enum class FacePoints
+{
+  OnSurface, ///< facePoint(): near the smooth surface through the face's vertices
+  /** The mean of the face's vertices. A central projection maps a mean of points into the convex hull
+    * of their images, so for a mesh that is a height field over a view whose faces have convex
+    * images (a sheet fitted along the view's rays, SplitPlacement::Chord), the fans keep the images
+    * disjoint and cannot cross; the surface point can leave a steep face's image. */
+  Centroid
+};
+
 /** \brief Point representing face f on the surface (tangent-plane quadric, see file doc). */
 Vec3 facePoint(const SimplexMesh& mesh, FaceId f);
 
@@ -39,10 +50,11 @@ Vec3 facePoint(const SimplexMesh& mesh, FaceId f);
   * \param[out] hole_vertices (Dual mode, optional) output vertices that stand for boundary faces
   * \param[in] omit_faces (FaceFan mode, optional) a face property of mesh, nonzero = leave the face out
   *            like a hole (e.g. ReconstructionResult::omittedFaces()); an invalid handle omits nothing
+  * \param[in] face_points where the face points go (both modes; boundary faces in Dual mode: centroids)
   * \throw InvalidInputError when omit_faces is given in Dual mode */
 TriangleMesh toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode = TriangulationMode::FaceFan,
                             std::vector<std::uint32_t>* hole_vertices = nullptr,
-                            FaceProperty<std::uint8_t> omit_faces = {});
+                            FaceProperty<std::uint8_t> omit_faces = {}, FacePoints face_points = FacePoints::OnSurface);
 
 /** \brief True when face f is drawn: a live surface face not flagged in omit_faces (may be invalid). */
 bool isOutputFace(const SimplexMesh& mesh, FaceId f, FaceProperty<std::uint8_t> omit_faces);

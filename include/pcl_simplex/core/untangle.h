@@ -16,6 +16,8 @@
  */
 #pragma once
 
+#include <optional>
+
 #include <pcl_simplex/core/simplex_mesh.h>
 #include <pcl_simplex/core/triangle_mesh.h>
 
@@ -49,6 +51,10 @@ struct UntangleParams
   int passes = 24;      ///< largest number of detect-and-smooth passes, [0, 100]
   int iterations = 30;  ///< smoothing iterations per pass, [1, 100000]
   int rings = 2;        ///< rings around the crossing faces released in the first pass (+1 per pass), [0, 32]
+  /** For a sheet fitted along a view's rays (DeformationParams::along_rays): the smoothing moves
+    * vertices along the rays from this point only, and the crossings are those of the triangles
+    * with FacePoints::Centroid, which the output then uses. */
+  std::optional<Vec3> ray_origin;
 };
 
 /** \brief What untangle() did. */

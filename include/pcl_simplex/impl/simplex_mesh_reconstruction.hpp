@@ -69,6 +69,7 @@ SimplexMeshReconstruction<PointInT>::fit()
     pcl_simplex::ReconstructionInputs inputs;
     inputs.initial = initial_.get();
     inputs.viewpoint = {input_->sensor_origin_[0], input_->sensor_origin_[1], input_->sensor_origin_[2]};
+    inputs.pinhole_view = pinhole_view_;
     std::unique_ptr<pcl_simplex::ClosestPointQuery> search_query;
     if (query_) {
       if (query_->size() != points.size())
@@ -137,7 +138,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& out
   if (!fit())
     return;
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, {}, result_.face_points);
   pcl::PointCloud<PointInT> vertices;
   outputVertices(mesh, vertices);
   pcl::toPCLPointCloud2(vertices, output.cloud);
@@ -154,7 +155,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<Point
   if (!fit())
     return;
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh);
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, {}, result_.face_points);
   outputVertices(mesh, points);
   polygons = std::move(mesh.polygons);
 }
