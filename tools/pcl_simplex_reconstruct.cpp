@@ -110,9 +110,10 @@ makeOptions(Settings& s)
     .integer("-threads", p.threads, Range::closed(0, 1024), "T",
              "OpenMP threads, 0 = one thread or all, chosen by timing the deformation steps")
     .text("-start", s.start, "envelope|sphere|sheet",
-          "initial mesh: the envelope of the data (its genus; a plane patch when the data\n"
-          "encloses no volume), a sphere of -vertices vertices, or an open sheet draped over\n"
-          "the points as the file's VIEWPOINT sees them (single views)")
+          "initial mesh: the envelope of the data (its genus; when the data encloses no volume,\n"
+          "a plane patch, or for a pinhole range image the sheet over the camera's directions\n"
+          "fitted along its rays), a sphere of -vertices vertices, or an open sheet draped over\n"
+          "the points as the file's VIEWPOINT sees them (along the rays for a pinhole range image)")
     .integer("-envelope_resolution", p.approach.envelope.resolution, Range::closed(16, 1024), "N",
              "voxels along the diagonal of the envelope's grid (holes narrower than about\n"
              "2 voxels are closed)")
@@ -313,7 +314,7 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
                r.envelope.genus, r.envelope.components, r.envelope.voxel, r.envelope.closing_radius);
   else if (r.start == pcl_simplex::InitialShape::Sheet)
     print_info("  started from an open sheet draped over the data %s\n",
-               r.face_points == pcl_simplex::FacePoints::Centroid
+               r.along_rays
                  ? "along the rays from the viewpoint, fitted along them (a height field over the image)"
                : r.sheet == pcl_simplex::SheetView::Sensor ? "along the rays from the viewpoint"
                                                          : "along the normal of its principal plane");

@@ -101,8 +101,8 @@ enclosingSphere(const std::vector<Vec3>& points, int vertices)
 namespace {
 
 /** The given mesh, else the shape asked for: the envelope of the data (when the data encloses no
-  * volume, a plane patch, or the sheet over the camera's directions for a pinhole range image), a
-  * sphere, a plane patch or a sheet. */
+  * volume, the sheet over the camera's directions for a pinhole range image, else a plane patch),
+  * a sphere, a plane patch or a sheet. */
 SimplexMesh
 initialMesh(const detail::FitData& data, const ReconstructionParams& params, const ReconstructionInputs& inputs,
             ReconstructionResult& result, int threads)
@@ -140,8 +140,9 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
                                " vertices to hold its topology, above max vertices";
     result.envelope.ok = false;
     result.envelope.mesh = SimplexMesh();
-    // Data that encloses no volume (a single view, a flat object) starts from a plane, or from the
-    // sheet over the camera's directions when the points are a pinhole range image.
+    // Data that encloses no volume starts from the sheet over the camera's directions when it is a
+    // pinhole range image (fitted along the rays), else from a plane patch: an open scan of a
+    // closed object (a merge of views with a hole) is no height field over any one viewpoint.
     if (!encloses)
       return inputs.pinhole_view ? sheet() : plane();
   }
@@ -196,7 +197,9 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   fit.border = border;
-  if (result.start == InitialShape::Sheet && result.sheet == SheetView::Sensor && inputs.pinhole_view) {
+  if (result.start == InitialShape::Sheet && result.sheet == SheetView::Sensor && inputs.pinhole_view)
+    result.along_rays = true;
+  if (result.along_rays) {
     fit.ray_origin = inputs.viewpoint;
     result.face_points = FacePoints::Centroid;
   }

@@ -82,8 +82,9 @@ struct DynamicsParams
 /** \brief What the fit starts from when no initial mesh is given. */
 enum class InitialShape
 {
-  Envelope, ///< the envelope of the data (envelope.h), with its genus; a plane patch when the data
-            ///< encloses no volume (a single view, a flat object)
+  Envelope, ///< the envelope of the data (envelope.h), with its genus; when the data encloses no
+            ///< volume, the sheet of a pinhole view (ReconstructionInputs::pinhole_view) or a plane
+            ///< patch
   Sphere,   ///< a geodesic sphere enclosing the data (genus 0)
   Plane,    ///< a plane patch over the data (plane_start.h, planeOverPoints), open
   Sheet     ///< an open sheet draped over the data as the viewpoint sees it (sheetOverPoints), its
@@ -250,8 +251,7 @@ struct ReconstructionInputs
   /** \brief The points are one range image of a pinhole camera at viewpoint (an organized cloud
     *  the projection fits): every ray from it meets the seen surface once. Data that encloses no
     *  volume then starts from the sheet over the camera's directions (else a plane patch), and a
-    *  sheet so laid out is fitted along the rays: it stays a height field over the image and cannot
-    *  cross itself (DeformationParams::along_rays, SplitPlacement::Chord, FacePoints::Centroid). */
+    *  sheet start (also when asked for) is fitted along the rays (ReconstructionResult::along_rays). */
   bool pinhole_view = false;
 };
 
@@ -290,6 +290,12 @@ struct ReconstructionResult
   InitialShape start = InitialShape::Sphere;
   /** \brief With InitialShape::Sheet: how the sheet was laid out. */
   SheetView sheet = SheetView::Plane;
+  /** \brief The fit moved the vertices along the rays from the viewpoint only: a sheet laid over its
+    *  directions (SheetView::Sensor) of a pinhole view (ReconstructionInputs::pinhole_view). It stays a height field over the view and cannot cross
+    *  itself (DeformationParams::along_rays, SplitPlacement::Chord, FacePoints::Centroid); it cannot
+    *  slide sideways either, so the asked-for sheet start of a scan whose rays do not meet at the
+    *  viewpoint (a cylindrical scanner's) fits more closely without it. */
+  bool along_rays = false;
   /** \brief The face points the output's triangles must use (toTriangleMesh()): Centroid for a sheet
     *  fitted along a pinhole view's rays, whose crossings were removed for those. */
   FacePoints face_points = FacePoints::OnSurface;
