@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace pcl_simplex {
@@ -167,6 +168,48 @@ sheetFrame(const std::vector<Vec3>& points, const PrincipalExtent& pe, const Vec
 }
 
 } // namespace
+
+double
+occludedShare(const std::vector<Vec3>& points, const Vec3& viewpoint)
+{
+  const PrincipalExtent pe = principalExtent(points);
+  const SheetFrame f = sheetFrame(points, pe, viewpoint);
+  if (!f.sensor)
+    return 1.0;
+  const std::size_t n = points.size();
+  std::vector<double> u(n), v(n), depth(n);
+  double u0 = std::numeric_limits<double>::max(), u1 = -u0, v0 = u0, v1 = -u0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = points[i] - f.origin;
+    const double z = dot(d, f.axis); // > 0: within the cone
+    u[i] = dot(d, f.e1) / z;
+    v[i] = dot(d, f.e2) / z;
+    depth[i] = z;
+    u0 = std::min(u0, u[i]);
+    u1 = std::max(u1, u[i]);
+    v0 = std::min(v0, v[i]);
+    v1 = std::max(v1, v[i]);
+  }
+  // Square cells holding about 16 points each on average over the image's bounding box.
+  const double area = std::max((u1 - u0) * (v1 - v0), 1e-300);
+  const double cell = std::max(std::sqrt(area * 16.0 / static_cast<double>(n)), 1e-12);
+  const std::size_t nu = std::min<std::size_t>(4096, static_cast<std::size_t>((u1 - u0) / cell) + 1);
+  const std::size_t nv = std::min<std::size_t>(4096, static_cast<std::size_t>((v1 - v0) / cell) + 1);
+  const double cu = (u1 - u0) / static_cast<double>(nu) + 1e-300, cv = (v1 - v0) / static_cast<double>(nv) + 1e-300;
+  auto index = [&](std::size_t i) {
+    const std::size_t a = std::min(nu - 1, static_cast<std::size_t>((u[i] - u0) / cu));
+    const std::size_t b = std::min(nv - 1, static_cast<std::size_t>((v[i] - v0) / cv));
+    return b * nu + a;
+  };
+  std::vector<double> nearest(nu * nv, std::numeric_limits<double>::max());
+  for (std::size_t i = 0; i < n; ++i)
+    nearest[index(i)] = std::min(nearest[index(i)], depth[i]);
+  std::size_t hidden = 0;
+  const double width = std::max(cu, cv);
+  for (std::size_t i = 0; i < n; ++i)
+    hidden += depth[i] > nearest[index(i)] + 3.0 * width * depth[i];
+  return static_cast<double>(hidden) / static_cast<double>(n);
+}
 
 SimplexMesh
 sheetOverPoints(const std::vector<Vec3>& points, int vertices, const Vec3& viewpoint, SheetView* view)

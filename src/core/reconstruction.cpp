@@ -140,11 +140,20 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
                                " vertices to hold its topology, above max vertices";
     result.envelope.ok = false;
     result.envelope.mesh = SimplexMesh();
-    // Data that encloses no volume starts from the sheet over the camera's directions when it is a
-    // pinhole range image (fitted along the rays), else from a plane patch: an open scan of a
-    // closed object (a merge of views with a hole) is no height field over any one viewpoint.
-    if (!encloses)
-      return inputs.pinhole_view ? sheet() : plane();
+    // Data that encloses no volume is a single view when the viewpoint sees nearly all of its points
+    // (a pinhole range image is one): it starts from the sheet over the viewpoint's directions and
+    // is fitted along its rays. An open scan of a closed object (views merged around it, a hole
+    // where none saw it) is no height field over one viewpoint: it starts from a plane patch.
+    if (!encloses) {
+      if (inputs.pinhole_view || occludedShare(data.points, inputs.viewpoint) < kSingleViewOccludedShare) {
+        SimplexMesh s = sheet();
+        if (result.sheet == SheetView::Sensor) {
+          result.along_rays = true;
+          return s;
+        }
+      }
+      return plane();
+    }
   }
   result.start = InitialShape::Sphere;
   return enclosingSphere(data.points, params.approach.initial_vertices);

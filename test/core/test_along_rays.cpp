@@ -7,6 +7,7 @@
 #include <pcl_simplex/core/bvh_intersection_finder.h>
 #include <pcl_simplex/core/deformation.h>
 #include <pcl_simplex/core/geometry.h>
+#include <pcl_simplex/core/plane_start.h>
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/triangulation.h>
 
@@ -130,11 +131,16 @@ TEST(AlongRays, APinholeViewWithADepthStepIsFittedWithoutCrossings)
       const double z = sceneDepth(u);
       pts.push_back({u * z, v * z, z});
     }
+  // Said to be a pinhole view, or found to be a single view (no point hidden behind another).
+  EXPECT_LT(occludedShare(pts, {0, 0, 0}), kSingleViewOccludedShare);
+  for (const bool pinhole : {true, false}) {
+  SCOPED_TRACE(pinhole ? "pinhole view" : "found single view");
   ReconstructionParams p;
   p.max_vertices = 6000;
   ReconstructionInputs in;
-  in.pinhole_view = true;
+  in.pinhole_view = pinhole;
   const ReconstructionResult r = reconstructSurface(pts, p, in);
+  EXPECT_TRUE(r.along_rays);
   EXPECT_EQ(r.start, InitialShape::Sheet);
   EXPECT_EQ(r.sheet, SheetView::Sensor);
   EXPECT_EQ(r.face_points, FacePoints::Centroid);
@@ -155,4 +161,26 @@ TEST(AlongRays, APinholeViewWithADepthStepIsFittedWithoutCrossings)
     }
   }
   EXPECT_GT(inner, r.mesh.numVertices() / 2);
+  }
+}
+
+TEST(AlongRays, OccludedShareTellsASingleViewFromAClosedObject)
+{
+  // A unit sphere at distance 4 from the viewpoint: the part facing it is a single view (nothing
+  // hidden), the whole sphere hides its far side.
+  std::vector<Vec3> whole, near_half;
+  const Vec3 centre{0, 0, 4};
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 100; ++j) {
+      const double phi = 2.0 * kPi * (i + 0.5) / 200.0, theta = kPi * (j + 0.5) / 100.0;
+      const Vec3 p = centre + Vec3{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+      whole.push_back(p);
+      if (dot(p - centre, p) < 0.0) // faces the viewpoint: the part it sees
+        near_half.push_back(p);
+    }
+  EXPECT_LT(occludedShare(near_half, {0, 0, 0}), 0.05);
+  EXPECT_GT(occludedShare(whole, {0, 0, 0}), 0.35);
+  EXPECT_GT(occludedShare(whole, {0, 0, 0}), kSingleViewOccludedShare);
+  // From its centre no cone holds the points: not a view.
+  EXPECT_EQ(occludedShare(whole, centre), 1.0);
 }

@@ -56,6 +56,20 @@ enum class SheetView
 SimplexMesh sheetOverPoints(const std::vector<Vec3>& points, int vertices, const Vec3& viewpoint,
                             SheetView* view = nullptr);
 
+/** \brief Share of the points hidden behind others as viewpoint sees them: the points binned by
+  *  direction over the sheet's image plane (cells of about 16 points), a point counts when it lies
+  *  farther than its cell's nearest point by more than three cell widths at its depth. Near 0 for a
+  *  single view (only the cells across its depth steps count), near one half for a closed object
+  *  seen from outside; 1 when viewpoint does not see every point within kMaxViewAngle.
+  * \throw InvalidInputError when the points are empty or not finite */
+double occludedShare(const std::vector<Vec3>& points, const Vec3& viewpoint);
+
+/** \brief Data that encloses no volume is taken for a single view from its viewpoint (fitted along
+  *  the rays, ReconstructionResult::along_rays) when occludedShare() is below this: an open scan of
+  *  a closed object (views merged around it, a hole where none saw it) hides a third to a half of
+  *  its points from any one viewpoint. */
+constexpr double kSingleViewOccludedShare = 0.2;
+
 /** \brief Widest half-angle (radians) of the cone of view directions for which sheetOverPoints()
   *  lays the sheet over the sensor's directions: 75 degrees, beyond which the gnomonic image plane
   *  stretches a cell's footprint by more than 1 / cos^2 = 15 x. */
