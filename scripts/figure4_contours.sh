@@ -37,7 +37,7 @@ python3 - "$OUT" "$RESULTS/figure4_contours.md" <<'PY'
 import json, re, sys
 out, md = sys.argv[1], sys.argv[2]
 rows = [("Cyberware face, sheet along the scanner's rays (-start sheet)", "fran_sheet"),
-        ("Cyberware face, default start (a plane patch: the scan encloses no volume)", "fran_default"),
+        ("Cyberware face, default start (the scan encloses no volume: the sheet along the viewpoint's rays)", "fran_default"),
         ("bunny, 36k points, defaults (envelope; open under the base)", "bunny")]
 lines = ["| fit | Chamfer-L1 | self-intersecting pairs | holes | boundary vertices | data border points | boundary -> border mean / p95 | border -> boundary mean / p95 | exit |",
          "|---|---|---|---|---|---|---|---|---|"]

@@ -123,9 +123,10 @@ surface of another (density steps, not openings), so "border -> boundary" is lar
 openings (under the base, as in its reference) lie 9 spacings from the border points on average.
 """),
         ("Single views (`scripts/single_view.sh`)", lambda: f"""
-PCL's single-frame clouds with the defaults: `milk.pcd` (unorganized, one side of a carton: a plane
-patch start), a Kinect frame and a stereo frame of a table scene (organized, fitted by the pinhole
-projection: the sheet over the camera's directions, fitted along its rays). Distances from every
+PCL's single-frame clouds with the defaults: `milk.pcd` (unorganized, one side of a carton), a
+Kinect frame and a stereo frame of a table scene (organized, fitted by the pinhole projection), all
+three single views (the envelope finds no volume, the viewpoint hides none of the points): the
+sheet over the camera's directions, fitted along its rays. Distances from every
 input point to the result, in units of 1e-3 of the cloud's bounding-box diagonal; "before" is the
 build before the fit along the rays, on the same inputs in the same run:
 
@@ -135,9 +136,9 @@ build before the fit along the rays, on the same inputs in the same run:
 
 Along the rays the wall and the table come apart at the depth step instead of folding over it. A
 few faces hang along the rays from the border of the holes at the step (the contours cannot move
-across the image there). `pcl_simplex_evaluate` finds one crossing pair on the milk carton (both
-builds) where the fit's own check after untangling found none; it tests the PLY's float
-coordinates, the fit its double ones, which is the likely difference.
+across the image there). Before, `pcl_simplex_evaluate` found one crossing pair (two triangles
+sharing a vertex) on the milk carton where the fit's own check after untangling found none; it
+tests the PLY's float coordinates, the fit its double ones, which is the likely difference.
 """),
         ("Robustness (`scripts/robustness_sweep.sh`, one run per case)", lambda: f"""
 `pcl_simplex_perturb` adds Gaussian noise (σ = 0.25–1 % of the diagonal) or uniform outliers (1–10 %
