@@ -66,8 +66,9 @@ double occludedShare(const std::vector<Vec3>& points, const Vec3& viewpoint);
 
 /** \brief Data that encloses no volume is taken for a single view from its viewpoint (fitted along
   *  the rays, ReconstructionResult::along_rays) when occludedShare() is below this: an open scan of
-  *  a closed object (views merged around it, a hole where none saw it) hides a third to a half of
-  *  its points from any one viewpoint. */
+  *  a closed object (views merged around it, a hole where none saw it) hides its far side, about
+  *  half of its points, from any one viewpoint outside it; a single view hides only the points
+  *  across its depth steps. */
 constexpr double kSingleViewOccludedShare = 0.2;
 
 /** \brief Widest half-angle (radians) of the cone of view directions for which sheetOverPoints()
