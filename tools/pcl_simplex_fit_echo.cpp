@@ -49,10 +49,10 @@ fit(const char* name, const std::vector<pcl_simplex::Vec3>& points, const pcl_si
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const pcl_simplex::eval::CloudDistance d =
       pcl_simplex::eval::cloudToMeshDistance(points, pcl_simplex::toTriangleMesh(
-        r.mesh, pcl_simplex::TriangulationMode::FaceFan, nullptr, {}, r.face_points));
+        r.mesh, pcl_simplex::TriangulationMode::FaceFan, nullptr, {}, r.facePoints()));
   if (!out.empty()) {
     pcl::PolygonMesh pm;
-    pcl_simplex::toPolygonMesh(r.mesh, false, pm, {}, r.face_points);
+    pcl_simplex::toPolygonMesh(r.mesh, false, pm, {}, r.facePoints());
     if (!pcl_simplex::tools::saveMeshAtomically(out, pm))
       throw std::runtime_error("cannot write " + out);
   }

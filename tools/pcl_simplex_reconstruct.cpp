@@ -305,7 +305,7 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   if (p.cleanup.untangle_passes == 0) {
     const std::vector<std::uint8_t> flags =
       pcl_simplex::BvhIntersectionFinder(p.threads).intersectingTriangles(pcl_simplex::toTriangleMesh(
-        r.mesh, pcl_simplex::TriangulationMode::FaceFan, nullptr, {}, r.face_points));
+        r.mesh, pcl_simplex::TriangulationMode::FaceFan, nullptr, {}, r.facePoints()));
     crossing = static_cast<std::size_t>(std::count(flags.begin(), flags.end(), std::uint8_t(1)));
     print_info("  self-intersecting triangles: %zu (-untangle 0: not removed)\n", crossing);
   }

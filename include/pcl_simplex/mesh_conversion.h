@@ -18,7 +18,7 @@ namespace pcl_simplex {
   * \param[out] output the polygon mesh (its header is kept)
   * \param[in] omit_faces optional per-face flags of faces to leave out (ReconstructionResult::omittedFaces());
   *            vertices used by omitted faces only are dropped
-  * \param[in] face_points the fans' face points (ReconstructionResult::face_points) */
+  * \param[in] face_points the fans' face points (ReconstructionResult::facePoints()) */
 void toPolygonMesh(const SimplexMesh& mesh, bool polygons, pcl::PolygonMesh& output,
                    FaceProperty<std::uint8_t> omit_faces = {}, FacePoints face_points = FacePoints::OnSurface);
 

@@ -472,10 +472,10 @@ Deformer::stepWith(int threads)
 
     Vec3 disp = keep * velocity[v] + (params_.alpha * alpha_weight[v]) * f_int + (params_.beta * beta_weight[v]) * f_ext;
     if (params_.along_rays) {
-      // Along the ray, to where it meets the tangent plane moved by the displacement: the surface
-      // moves along its normal as the forces say, and their tangential part, which would slide a
-      // steep face along the rays without end, is dropped. Never past half the way to the ray's
-      // origin: a vertex behind the viewpoint would turn its faces inside out.
+      // The normal part of the displacement, projected on the ray: the tangential part, which
+      // would slide a steep face along the rays without end, is dropped, and a face seen edge-on
+      // barely moves. Never past half the way to the ray's origin: a vertex behind the viewpoint
+      // would turn its faces inside out.
       const Vec3 out = p - params_.ray_origin;
       const double depth = norm(out);
       if (depth > 0.0 && !degenerate) {

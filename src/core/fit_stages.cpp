@@ -425,10 +425,8 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
       result.zones_kept_closed = z.kept_closed;
       // Contours move within the surface, across their edges: not along rays. A sheet fitted along
       // them keeps the border the opening gave it.
-      if (z.holes > 0 && c.contour_iterations > 0 && !open_first) {
+      if (z.holes > 0 && c.contour_iterations > 0 && !open_first)
         fitContours(fit, intersections, result); // untangles after the contours moved
-        return;
-      }
     }
   }
   if (c.untangle_passes > 0 && open_first)

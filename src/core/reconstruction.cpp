@@ -208,10 +208,8 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   fit.border = border;
   if (result.start == InitialShape::Sheet && result.sheet == SheetView::Sensor && inputs.pinhole_view)
     result.along_rays = true;
-  if (result.along_rays) {
+  if (result.along_rays)
     fit.ray_origin = inputs.viewpoint;
-    result.face_points = FacePoints::Centroid;
-  }
   fit.started = fit_start;
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;

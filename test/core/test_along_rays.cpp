@@ -143,9 +143,9 @@ TEST(AlongRays, APinholeViewWithADepthStepIsFittedWithoutCrossings)
   EXPECT_TRUE(r.along_rays);
   EXPECT_EQ(r.start, InitialShape::Sheet);
   EXPECT_EQ(r.sheet, SheetView::Sensor);
-  EXPECT_EQ(r.face_points, FacePoints::Centroid);
+  EXPECT_EQ(r.facePoints(), FacePoints::Centroid);
   EXPECT_VALID(r.mesh);
-  const TriangleMesh t = toTriangleMesh(r.mesh, TriangulationMode::FaceFan, nullptr, {}, r.face_points);
+  const TriangleMesh t = toTriangleMesh(r.mesh, TriangulationMode::FaceFan, nullptr, {}, r.facePoints());
   const std::vector<std::uint8_t> crossing = BvhIntersectionFinder(1).intersectingTriangles(t);
   EXPECT_EQ(std::count(crossing.begin(), crossing.end(), std::uint8_t(1)), 0);
   EXPECT_EQ(r.untangled.final_triangles, 0u);

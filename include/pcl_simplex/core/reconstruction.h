@@ -297,8 +297,8 @@ struct ReconstructionResult
     *  viewpoint (a cylindrical scanner's) fits more closely without it. */
   bool along_rays = false;
   /** \brief The face points the output's triangles must use (toTriangleMesh()): Centroid for a sheet
-    *  fitted along a pinhole view's rays, whose crossings were removed for those. */
-  FacePoints face_points = FacePoints::OnSurface;
+    *  fitted along the rays (along_rays), whose crossings were removed for those. */
+  FacePoints facePoints() const { return along_rays ? FacePoints::Centroid : FacePoints::OnSurface; }
   /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
   Envelope envelope;
   /** \brief Wall-clock seconds of each stage, in the order they ran. */

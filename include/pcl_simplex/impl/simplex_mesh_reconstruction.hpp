@@ -138,7 +138,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PolygonMesh& out
   if (!fit())
     return;
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, {}, result_.face_points);
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, {}, result_.facePoints());
   pcl::PointCloud<PointInT> vertices;
   outputVertices(mesh, vertices);
   pcl::toPCLPointCloud2(vertices, output.cloud);
@@ -155,7 +155,7 @@ SimplexMeshReconstruction<PointInT>::performReconstruction(pcl::PointCloud<Point
   if (!fit())
     return;
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, {}, result_.face_points);
+  pcl_simplex::toPolygonMesh(result_.mesh, output_polygons_, mesh, {}, result_.facePoints());
   outputVertices(mesh, points);
   polygons = std::move(mesh.polygons);
 }
