@@ -1,30 +1,43 @@
 #!/usr/bin/env bash
-# Throughput of one deformation iteration (issue 3) at 2k, 8k, 32k and 128k vertices, Google
-# Benchmark medians of 3 repetitions; builds the benchmarks into build/ when needed.
-# Writes out/bench/throughput.md.
+# Throughput of one deformation iteration at 2k, 8k, 32k, 128k and 512k vertices with 1 and 2
+# threads, each size timed at the same stage of its approach to the data (see
+# bench/bench_deformation.cpp), Google Benchmark medians of REPS repetitions (default 3); builds the
+# benchmarks into build/ when needed. Writes out/bench/throughput.{json,md}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+REPS=${REPS:-3}
 bin=build/bin
 if [ ! -x "$bin/pcl_simplex_bench_deformation" ]; then
   ./scripts/build.sh -DPCL_SIMPLEX_BUILD_BENCHMARKS=ON
 fi
 mkdir -p out/bench
-"$bin/pcl_simplex_bench_deformation" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
-  --benchmark_format=csv 2> /dev/null > out/bench/throughput.csv
+"$bin/pcl_simplex_bench_deformation" --benchmark_repetitions="$REPS" --benchmark_report_aggregates_only=true \
+  --benchmark_format=json ${FILTER:+--benchmark_filter="$FILTER"} 2> /dev/null > out/bench/throughput.json
 python3 - <<'PY'
-import csv
+import json
+runs = json.load(open("out/bench/throughput.json"))["benchmarks"]
 rows = {}
-for r in csv.reader(open("out/bench/throughput.csv")):
-    if not r or not r[0].startswith("BM_DeformationStep") or not r[0].endswith("_median"):
+aggregated = any(r.get("run_type") == "aggregate" for r in runs)
+for r in runs:
+    if (r.get("aggregate_name") != "median") if aggregated else (r.get("run_type") != "iteration"):
         continue
-    name = r[0]
-    n = int(name.split("n:")[1].split("/")[0])
-    attraction = name.split("attraction:")[1].split("/")[0]
-    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[r[4]]
-    rows.setdefault(20 * n * n, {})[attraction] = float(r[2]) * scale
-lines = ["| vertices | ms per iteration (vertex-to-data force) | ms per iteration (+ data-to-mesh pull) |", "|---|---|---|"]
-for v in sorted(rows):
-    lines.append("| {:,} | {:.3g} | {:.3g} |".format(v, rows[v].get("0", float("nan")), rows[v].get("1", float("nan"))))
+    args = dict(kv.split(":") for kv in r["run_name"].split("/")[1:] if ":" in kv and not kv.startswith("iterations"))
+    key = (args["attraction"], args["near"], int(r["vertices"]))
+    rows.setdefault(key, {})[args["threads"]] = r
+stage = {"0": "approach (mean distance < 0.05)", "1": "near (mean distance < 0.01)"}
+force = {"0": "vertex-to-data force", "1": "+ data-to-mesh pull"}
+lines = ["| force | stage | vertices | ns / vertex-iteration, 1 thread | 2 threads | 2 threads speed-up | re-queried share | vs 32k (1 thread) |",
+         "|---|---|---|---|---|---|---|---|"]
+for key in sorted(rows):
+    one, two = rows[key].get("1"), rows[key].get("2")
+    if one is None or two is None:
+        continue
+    base = rows.get((key[0], key[1], 32000), {}).get("1")
+    ns1 = one["seconds_per_vertex_iteration"] * 1e9
+    ns2 = two["seconds_per_vertex_iteration"] * 1e9
+    rel = ns1 / (base["seconds_per_vertex_iteration"] * 1e9) if base else float("nan")
+    lines.append("| {} | {} | {:,} | {:.0f} | {:.0f} | {:.2f}x | {:.3f} | {:.2f} |".format(
+        force[key[0]], stage[key[1]], key[2], ns1, ns2, ns1 / ns2, one["requeried_share"], rel))
 open("out/bench/throughput.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY

@@ -334,8 +334,11 @@ Deformer::stepWith(int threads)
   const bool use_data = (data_ != nullptr || normal_line_ != nullptr) && params_.beta > 0.0 && params_.distance > 0.0;
   const double D = params_.distance;
   const double search_radius = params_.cutoff * D;
-  if (use_data)
+  std::size_t requeried = 0;
+  if (use_data) {
     updateTargets(search_radius);
+    requeried = normal_line_ != nullptr ? mesh_.numVertices() : requery_.size();
+  }
   const bool use_reverse = use_data && data_points_ != nullptr && !data_points_->empty() && params_.data_attraction > 0.0;
   if (use_reverse)
     computeReverseAttraction();
@@ -515,6 +518,7 @@ Deformer::stepWith(int threads)
   r.mean_data_distance = found > 0 ? sum_dist / static_cast<double>(found) : 0.0;
   r.max_data_distance = max_dist;
   r.clamped = static_cast<std::size_t>(clamped);
+  r.requeried = requeried;
   return r;
 }
 

@@ -785,3 +785,39 @@ TEST(Deformation, ConvergesOntoTargetsAlongTheNormals)
     worst = std::max(worst, std::abs(norm(m.position(v)) - R));
   EXPECT_LT(worst, 1e-3 * R);
 }
+
+TEST(Deformation, LooksUpAgainOnlyTheTargetsOfVerticesThatMovedPastTheTolerance)
+{
+  // Data at the vertices themselves and next to no internal force: nothing moves unless moved by hand.
+  SimplexMesh m = geodesicSphere(4, 1.0);
+  std::vector<Vec3> pts;
+  for (VertexId v : m.vertices())
+    pts.push_back(m.position(v));
+  BruteForceClosestPoint data(pts);
+  Deformer d(m);
+  DeformationParams p;
+  p.alpha = 1e-9;
+  p.neighbors = 1;
+  p.distance = 0.5;
+  d.setParams(p);
+  d.setData(&data);
+  const double edge = meanEdgeLength(m);
+  const StepReport first = d.step();
+  EXPECT_EQ(first.requeried, m.numVertices()); // a new Deformer looks every target up
+  EXPECT_LT(first.max_displacement, 1e-6 * edge);
+  EXPECT_EQ(d.step().requeried, 0u); // nothing moved
+  // Every 7th vertex moved by a fifth of an edge (past the tolerance of a twentieth), every 5th
+  // (not 7th) by a hundredth: only the first are looked up again.
+  std::size_t far = 0;
+  for (VertexId v : m.vertices()) {
+    const Vec3 out = normalized(m.position(v));
+    if (v.idx() % 7 == 0) {
+      m.setPosition(v, m.position(v) + 0.2 * edge * out);
+      ++far;
+    }
+    else if (v.idx() % 5 == 0)
+      m.setPosition(v, m.position(v) + 0.01 * edge * out);
+  }
+  ASSERT_GT(far, 0u);
+  EXPECT_EQ(d.step().requeried, far);
+}

@@ -119,6 +119,7 @@ struct StepReport
   double max_data_distance = 0;
   std::size_t data_found = 0;     ///< vertices with a data point within cutoff * D
   std::size_t clamped = 0;        ///< vertices whose step was bounded
+  std::size_t requeried = 0;      ///< vertices whose data targets were searched again this step
 };
 
 /** \brief Runs deformation steps on a mesh; keeps scratch buffers between steps (no per-step
