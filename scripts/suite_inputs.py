@@ -13,6 +13,11 @@
   suite_inputs.py finite IN.pcd OUT.pcd
       The finite points of an ASCII PCD (an organized cloud with NaN voids, e.g. the output of
       pcl_cyberware2pcd) as an unorganized binary PCD, float x y z.
+  suite_inputs.py sample MESH.ply POINTS.pcd --points N [--seed S] [--normals]
+      N points sampled uniformly by area on a binary little-endian PLY's triangles (faces of three
+      vertices, or one `tristrips` list as in shared/data/igea/igea.ply), e.g. the millions of
+      points of scripts/bench_large.sh; --normals adds each point's triangle normal, oriented
+      so that the mesh's signed volume is positive (the peers' input).
   suite_inputs.py box CLOUD.pcd
       "xmin,xmax,ymin,ymax,zmin,zmax" of the finite points of a PCD (ASCII or binary, float x y z
       first), the -box of pcl_simplex_render.
@@ -121,24 +126,35 @@ def check_closed_manifold(tris):
             raise SystemExit("internal error: the polyhedron is not a closed oriented manifold at edge %d-%d" % (a, b))
 
 
-def sample_uniform(v, t, n, seed):
+def sample_uniform(v, t, n, seed, normals=False):
+    """n points uniform by area on the triangles (and, with normals, their unit triangle normals
+    flipped as a whole when the signed volume is negative)."""
     rng = np.random.default_rng(seed)
     a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
-    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    cr = np.cross(b - a, c - a)
+    area = 0.5 * np.linalg.norm(cr, axis=1)
     tri = rng.choice(len(t), size=n, p=area / area.sum())
     r1 = np.sqrt(rng.random(n))
     r2 = rng.random(n)
     p = (1 - r1)[:, None] * a[tri] + (r1 * (1 - r2))[:, None] * b[tri] + (r1 * r2)[:, None] * c[tri]
-    return p, area.sum()
+    if not normals:
+        return p, area.sum()
+    sign = 1.0 if np.einsum("ij,ij->", a, cr) >= 0.0 else -1.0 # 6 x signed volume
+    nrm = sign * cr[tri] / np.maximum(2.0 * area[tri], 1e-300)[:, None]
+    return np.hstack([p, nrm]), area.sum()
 
 
 # ---------------------------------------------------------------------------------------------
 # File formats
 
 def write_pcd_xyz(path, p):
+    """Binary PCD of float x y z, or x y z normal_x normal_y normal_z for six columns."""
     p = np.ascontiguousarray(p, dtype="<f4")
-    header = ("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
-              "COUNT 1 1 1\nWIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA binary\n" % (len(p), len(p)))
+    fields = "x y z" if p.shape[1] == 3 else "x y z normal_x normal_y normal_z"
+    k = p.shape[1]
+    header = ("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS %s\nSIZE %s\nTYPE %s\n"
+              "COUNT %s\nWIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA binary\n"
+              % (fields, " ".join(["4"] * k), " ".join(["F"] * k), " ".join(["1"] * k), len(p), len(p)))
     with open(path, "wb") as f:
         f.write(header.encode("ascii"))
         f.write(p.tobytes())
@@ -154,6 +170,73 @@ def write_ply_mesh(path, v, t):
         rec["n"] = 3
         rec["i"] = t
         f.write(rec.tobytes())
+
+
+PLY_TYPES = {"char": "i1", "uchar": "u1", "int8": "i1", "uint8": "u1", "short": "<i2", "ushort": "<u2",
+             "int16": "<i2", "uint16": "<u2", "int": "<i4", "uint": "<u4", "int32": "<i4", "uint32": "<u4",
+             "float": "<f4", "float32": "<f4", "double": "<f8", "float64": "<f8"}
+
+
+def read_ply_triangles(path):
+    """Vertices (n, 3) and triangles (m, 3) of a binary little-endian PLY whose faces are
+    triangles or one tristrips list (-1 restarts a strip)."""
+    raw = open(path, "rb").read()
+    end = raw.index(b"end_header")
+    end = raw.index(b"\n", end) + 1
+    lines = raw[:end].decode("ascii", "replace").splitlines()
+    if not lines or lines[0].strip() != "ply" or "format binary_little_endian" not in raw[:end].decode("ascii", "replace"):
+        raise SystemExit("%s: not a binary little-endian PLY" % path)
+    elements = []
+    for line in lines:
+        w = line.split()
+        if not w:
+            continue
+        if w[0] == "element":
+            elements.append((w[1], int(w[2]), []))
+        elif w[0] == "property":
+            elements[-1][2].append(w[1:])
+    pos = end
+    v = None
+    tris = None
+    for name, count, props in elements:
+        if all(pr[0] != "list" for pr in props):
+            dt = np.dtype([(pr[1], PLY_TYPES[pr[0]]) for pr in props])
+            rec = np.frombuffer(raw, dtype=dt, count=count, offset=pos)
+            pos += dt.itemsize * count
+            if name == "vertex":
+                v = np.stack([rec["x"], rec["y"], rec["z"]], axis=1).astype(float)
+            continue
+        if len(props) != 1:
+            raise SystemExit("%s: element %s mixes a list with other properties" % (path, name))
+        _, ct, it, _ = props[0]
+        cdt, idt = np.dtype(PLY_TYPES[ct]), np.dtype(PLY_TYPES[it])
+        if name == "face":
+            first = int(np.frombuffer(raw, dtype=cdt, count=1, offset=pos)[0]) if count else 3
+            rec_dt = np.dtype([("n", cdt), ("i", idt, (3,))])
+            rec = np.frombuffer(raw, dtype=rec_dt, count=count, offset=pos) if first == 3 else None
+            if rec is None or np.any(rec["n"] != 3):
+                raise SystemExit("%s: faces that are not triangles" % path)
+            tris = rec["i"].astype(np.int64)
+            pos += rec_dt.itemsize * count
+        elif name == "tristrips":
+            out = []
+            for _ in range(count):
+                n = int(np.frombuffer(raw, dtype=cdt, count=1, offset=pos)[0])
+                pos += cdt.itemsize
+                idx = np.frombuffer(raw, dtype=idt, count=n, offset=pos).astype(np.int64)
+                pos += idt.itemsize * n
+                for strip in np.split(idx, np.where(idx < 0)[0]):
+                    strip = strip[strip >= 0]
+                    for k in range(len(strip) - 2):
+                        a, b, c = strip[k], strip[k + 1], strip[k + 2]
+                        if a != b and b != c and a != c:
+                            out.append((a, b, c) if k % 2 == 0 else (b, a, c))
+            tris = np.array(out, dtype=np.int64)
+        else:
+            raise SystemExit("%s: unexpected list element %s" % (path, name))
+    if v is None or tris is None or len(tris) == 0:
+        raise SystemExit("%s: no vertices or no triangles" % path)
+    return v, tris
 
 
 PCD_TYPES = {("F", 4): "f4", ("F", 8): "f8", ("I", 1): "i1", ("I", 2): "i2", ("I", 4): "i4", ("I", 8): "i8",
@@ -210,6 +293,12 @@ def main():
     f = sub.add_parser("finite")
     f.add_argument("inp")
     f.add_argument("out")
+    m = sub.add_parser("sample")
+    m.add_argument("mesh")
+    m.add_argument("points")
+    m.add_argument("--points", dest="n", type=int, required=True)
+    m.add_argument("--seed", type=int, default=7)
+    m.add_argument("--normals", action="store_true")
     b = sub.add_parser("box")
     b.add_argument("cloud")
     a = ap.parse_args()
@@ -223,6 +312,11 @@ def main():
         diag = float(np.linalg.norm(v.max(0) - v.min(0)))
         print("%s: %d vertices, %d triangles, area %.4f, diagonal %.4f; %d points, spacing ~%.4f"
               % (a.shape, len(v), len(t), area, diag, a.n, np.sqrt(area / a.n)))
+    elif a.cmd == "sample":
+        v, t = read_ply_triangles(a.mesh)
+        p, area = sample_uniform(v, t, a.n, a.seed, a.normals)
+        write_pcd_xyz(a.points, p)
+        print("%s: %d triangles, area %.6g; %d points, spacing ~%.4g" % (a.mesh, len(t), area, a.n, np.sqrt(area / a.n)))
     elif a.cmd == "finite":
         p = read_pcd_xyz(a.inp)
         keep = np.all(np.isfinite(p), axis=1)

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <random>
 #include <string>
 
 namespace pcl_simplex {
@@ -33,6 +34,42 @@ constexpr int kResidualWindow = 10;
 constexpr int kCalmSteps = 5;
 /** Metric adaptation needs a few update cycles to move the vertices: no early stop before. */
 constexpr int kAdaptationCycles = 8;
+/** Faces are over missing data only beyond this share of the mean edge length from it, however
+  * dense the data (the open sheet's rule, openSheetGaps(), uses the same share). */
+constexpr double kMissingEdgeShare = 0.25;
+/** The data-to-mesh pull runs on a random subset of the data when the cloud has more than
+  * kPullMinPoints points and more than kPullPointsPerVertex per vertex of the budget: its cost per
+  * step is a fixed time per point (about 15 ns), which at millions of points outweighs the rest of
+  * a step, while a vertex's pull is the mean of its points, whose scatter barely changes past 64 of
+  * them. Smaller clouds keep every point: the subset changes which points pull each vertex, and a
+  * coarse open sheet (500 vertices over the SOR-filtered bunny scans) came out broken with subsets of
+  * 8, 16 or 64 points per vertex and whole with 32 or all: below a million points the pull is
+  * cheap enough not to risk it. */
+constexpr std::size_t kPullPointsPerVertex = 64;
+constexpr std::size_t kPullMinPoints = 1000000;
+
+/** `most` of points drawn at random with a fixed seed, kept in their order (selection sampling:
+  * every subset of that size equally likely; a stride could alias with the rows of a scan).
+  * Empty when there are no more than `most`. */
+std::vector<Vec3>
+pullSubset(const std::vector<Vec3>& points, std::size_t most)
+{
+  if (points.size() <= most)
+    return {};
+  std::vector<Vec3> kept;
+  kept.reserve(most);
+  std::mt19937_64 rng(0x5eed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t left = points.size();
+  for (const Vec3& p : points) {
+    if (u(rng) * static_cast<double>(left) < static_cast<double>(most - kept.size()))
+      kept.push_back(p);
+    --left;
+    if (kept.size() == most)
+      break;
+  }
+  return kept;
+}
 
 /** The mean edge length is above attraction_max_edge point spacings: too coarse for the pull. */
 bool
@@ -135,6 +172,8 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   if (!(data.diagonal > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");
   data.spacing = detail::medianPointSpacing(data.points, *tree, kSpacingSamples);
+  data.pull_subset =
+      pullSubset(data.points, std::max(kPullMinPoints, static_cast<std::size_t>(params.max_vertices) * kPullPointsPerVertex));
   return data;
 }
 
@@ -169,7 +208,7 @@ configureDeformer(Deformer& deformer, const FitContext& fit, const Run& run)
   deformer.setParams(deformationParams(fit, run));
   deformer.setData(fit.data.query);
   deformer.setNormalLineData(fit.normal_line);
-  deformer.setDataPoints(&fit.data.points);
+  deformer.setDataPoints(&fit.data.pullPoints());
   deformer.setThreadTuner(&fit.tuner);
 }
 
@@ -305,7 +344,7 @@ openSheetGaps(FitContext& fit)
     return 0;
   // The sheet's vertices lie on the data; a face point farther than a quarter of an edge from it
   // is over a gap or a depth step (the face's own sagitta is allowed for by facesAwayFromData).
-  const double max_distance = std::max(c.open_missing * fit.data.spacing, 0.25 * meanEdgeLength(fit.mesh));
+  const double max_distance = std::max(c.open_missing * fit.data.spacing, kMissingEdgeShare * meanEdgeLength(fit.mesh));
   const std::vector<std::uint8_t> away =
     facesAwayFromData(fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), 0.0,
                       fit.facePoints());
@@ -414,7 +453,11 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
   if (c.untangle_passes > 0 && !open_first)
     result.untangled = untangleMesh(fit, intersections);
   if (c.open_missing > 0.0 && fit.data.spacing > 0.0) {
-    const double max_distance = c.open_missing * fit.data.spacing;
+    // Data much denser than the mesh: the fitted surface itself departs from the points by more
+    // than a few of their spacings (a fraction of an edge where the shape bends faster than the
+    // mesh can follow), which is no gap.
+    const double max_distance =
+        std::max(c.open_missing * fit.data.spacing, kMissingEdgeShare * meanEdgeLength(fit.mesh));
     const std::vector<std::uint8_t> away = facesAwayFromData(
         fit.mesh, *fit.data.query, max_distance, static_cast<std::size_t>(c.min_region), c.void_ratio * max_distance,
         fit.facePoints());
@@ -434,9 +477,9 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
 }
 
 std::vector<Vec3>
-dataBorder(const std::vector<Vec3>& points, int threads)
+dataBorder(const std::vector<Vec3>& points, int threads, const std::atomic<bool>* stop)
 {
-  const std::vector<std::uint8_t> flags = findBorderPoints(points, kBorderNeighbors, kBorderRatio, threads);
+  const std::vector<std::uint8_t> flags = detail::findBorderPoints(points, kBorderNeighbors, kBorderRatio, threads, stop);
   std::vector<Vec3> border;
   for (std::size_t i = 0; i < flags.size(); ++i)
     if (flags[i])

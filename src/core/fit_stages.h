@@ -2,6 +2,8 @@
 // over one FitContext. Not installed.
 #pragma once
 
+#include <atomic>
+
 #include <pcl_simplex/core/reconstruction.h>
 
 #include <chrono>
@@ -17,11 +19,17 @@ namespace detail {
 struct FitData
 {
   std::vector<Vec3> points;                    ///< the data without the isolated points
+  /** A random subset of points for the data-to-mesh pull when they are many more than the mesh
+    * needs (kPullMinPoints, kPullPointsPerVertex in fit_stages.cpp), else empty (see pullPoints()). */
+  std::vector<Vec3> pull_subset;
   std::unique_ptr<ClosestPointQuery> owned;    ///< the index built here (when no fixed one is given)
   const ClosestPointQuery* query = nullptr;    ///< the index in use
   double diagonal = 0.0;                       ///< bounding-box diagonal of points
   double spacing = 0.0;                        ///< median nearest-neighbour distance
   int neighbors = 1;                           ///< k of the target estimate
+  /** The points of the data-to-mesh pull: the subset, or all points. The pull averages each
+    * vertex's points, and its cost per step grows with their number, not the mesh's. */
+  const std::vector<Vec3>& pullPoints() const { return pull_subset.empty() ? points : pull_subset; }
 };
 
 /** One deformation run: its level, stage and the parameters that change along the schedule. */
@@ -95,8 +103,9 @@ void adaptAndRefine(FitContext& fit, ReconstructionResult& result);
 /** Stage 5: untangle (with the given finder, else the core's BVH one), then open the zones far
   * from the data (end contours) and fit their contours. */
 void cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
-/** The border points of the data (findBorderPoints()): the targets of the end contours. */
-std::vector<Vec3> dataBorder(const std::vector<Vec3>& points, int threads);
+/** The border points of the data (findBorderPoints()): the targets of the end contours. Gives up
+  * (an incomplete answer) once *stop is set. */
+std::vector<Vec3> dataBorder(const std::vector<Vec3>& points, int threads, const std::atomic<bool>* stop = nullptr);
 /** The end contours' deformation: contour vertices attracted to the border of the data. */
 void fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
 

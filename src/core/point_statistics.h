@@ -6,6 +6,7 @@
 
 #include "point_rtree.h"
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -23,6 +24,11 @@ double medianPointSpacing(const std::vector<Vec3>& points, const PointRTree& tre
 /** estimateNoiseRatio() with tree = buildPointRTree(points); points finite, k and max_samples checked. */
 double estimateNoiseRatio(const std::vector<Vec3>& points, const PointRTree& tree, int k, std::size_t max_samples,
                           int threads);
+
+/** findBorderPoints() that gives up once *stop is set (then its answer is incomplete): a fit starts
+  * it on another core before it knows whether any hole will need the border. */
+std::vector<std::uint8_t> findBorderPoints(const std::vector<Vec3>& points, int k, double ratio, int threads,
+                                           const std::atomic<bool>* stop);
 
 } // namespace detail
 } // namespace pcl_simplex
