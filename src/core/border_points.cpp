@@ -30,36 +30,28 @@ findBorderPoints(const std::vector<Vec3>& points, int k, double ratio, int threa
     return border;
   requireFinitePoints(points, "border points");
   const PointRTree tree = buildPointRTree(points);
-  namespace bgi = boost::geometry::index;
-  const long n = static_cast<long>(points.size());
-#pragma omp parallel num_threads(threadCount(threads))
-  {
-    std::vector<RTreeEntry> hits;
-#pragma omp for schedule(dynamic, 1024)
-    for (long i = 0; i < n; ++i) {
-      if (stop != nullptr && stop->load(std::memory_order_relaxed))
-        continue; // the caller no longer needs the answer
-      const Vec3& p = points[static_cast<std::size_t>(i)];
-      hits.clear();
-      // The point itself is among its k + 1 nearest.
-      tree.query(bgi::nearest(toRTreePoint(p), static_cast<unsigned>(k + 1)), std::back_inserter(hits));
-      Vec3 centroid{0, 0, 0};
-      double mean = 0.0;
-      int count = 0;
-      for (const RTreeEntry& e : hits) {
-        if (e.second == static_cast<std::uint32_t>(i))
-          continue;
-        centroid += points[e.second];
-        mean += norm(points[e.second] - p);
-        ++count;
-      }
-      if (count < 3 || !(mean > 0.0))
-        continue;
-      centroid = centroid / static_cast<double>(count);
-      mean /= count;
-      border[static_cast<std::size_t>(i)] = norm(centroid - p) > ratio * mean ? 1 : 0;
-    }
-  }
+  // The point itself is among its k + 1 nearest.
+  forEachNearest(
+      points, tree, k + 1, threads,
+      [&](std::size_t i, const std::vector<RTreeEntry>& hits) {
+        const Vec3& p = points[i];
+        Vec3 centroid{0, 0, 0};
+        double mean = 0.0;
+        int count = 0;
+        for (const RTreeEntry& e : hits) {
+          if (e.second == static_cast<std::uint32_t>(i))
+            continue;
+          centroid += points[e.second];
+          mean += norm(points[e.second] - p);
+          ++count;
+        }
+        if (count < 3 || !(mean > 0.0))
+          return;
+        centroid = centroid / static_cast<double>(count);
+        mean /= count;
+        border[i] = norm(centroid - p) > ratio * mean ? 1 : 0;
+      },
+      stop);
   return border;
 }
 

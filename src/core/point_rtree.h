@@ -10,6 +10,7 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <iterator>
 #include <utility>
@@ -47,10 +48,12 @@ buildPointRTree(const std::vector<Vec3>& points, const std::vector<std::uint32_t
 }
 
 /** For every point i of points, on threads (0 = OpenMP's default): fn(i, hits) with hits its
-  * `count` nearest entries of tree (i itself among them when tree indexes points). */
+  * `count` nearest entries of tree (i itself among them when tree indexes points). Once *stop is
+  * set (when given), the points left are skipped. */
 template <class Fn>
 void
-forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int count, int threads, Fn&& fn)
+forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int count, int threads, Fn&& fn,
+               const std::atomic<bool>* stop = nullptr)
 {
   namespace bgi = boost::geometry::index;
   const long n = static_cast<long>(points.size());
@@ -59,6 +62,8 @@ forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int coun
     std::vector<RTreeEntry> hits;
 #pragma omp for schedule(dynamic, 1024)
     for (long i = 0; i < n; ++i) {
+      if (stop != nullptr && stop->load(std::memory_order_relaxed))
+        continue;
       hits.clear();
       tree.query(bgi::nearest(toRTreePoint(points[static_cast<std::size_t>(i)]), static_cast<unsigned>(count)),
                  std::back_inserter(hits));
