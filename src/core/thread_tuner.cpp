@@ -15,8 +15,10 @@ namespace {
 constexpr double kNewest = 0.5;
 /** The work per step changed by more than this factor since the last pair: try again soon. */
 constexpr double kWorkChange = 1.25;
-/** Tries of each choice in calibrate(), each about 0.3 ms on one thread. */
-constexpr int kCalibrationTries = 8;
+/** Tries of each choice in calibrate(), each about 0.3 ms on one thread: on a busy core only some
+  * tries of all threads wait a time slice for their parked thread, and fewer tries (8) often saw
+  * none of those and started the fit on all threads (scripts/bench_threads.sh). */
+constexpr int kCalibrationTries = 32;
 } // namespace
 
 ThreadTuner::ThreadTuner(int max_threads) : many_(detail::threadCount(max_threads)) {}
