@@ -3,7 +3,7 @@
 
 Inputs (run the scripts first): out/bench/bunny.md (bench_bunny.sh), bench/results/bunny_compare.md
 (bench_compare.sh), out/bench/adaptivity.md, figure2_cube.md, figure4.md (bench_adaptivity.sh),
-out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh),
+out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh), out/bench/itk.md (bench_itk.sh), out/bench/large.md (bench_large.sh),
 bench/results/suite.md and suite_<input>.png (bench_suite.sh).
 The section sits between the markers <!-- results:begin --> and <!-- results:end -->. A subsection
 whose inputs are missing (out/ is not committed) keeps its current text in the README.
@@ -158,10 +158,34 @@ tenfold. On noisy inputs the external force averages more points (the noise rati
 level (at 1 % noise its Chamfer-L1 is 26 % below the next method on the bunny, 38 % on the torus).
 """),
         ("Throughput (`scripts/bench_throughput.sh`)", lambda: f"""
-One deformation iteration (geometry, internal and external forces, 100k data points, 2 threads,
-Google Benchmark medians of 3):
+One deformation iteration (geometry, internal and external forces, 100k data points on an
+ellipsoid, FLANN), Google Benchmark medians of 3 runs of 20 iterations. Every size is timed at the
+same stage of its approach to the data, not after the same number of steps: a step moves a vertex by
+at most a share of its edge, so a finer mesh needs more steps for the same gap, and after a fixed
+count it is still far out, where more of its vertices re-query their targets and each query costs
+more (timed that way, 128k vertices looked 2 to 18 times slower per vertex than 32k). The
+data-to-mesh pull costs a fixed time per data point and step, so it weighs most on small meshes.
 
 {table("out/bench/throughput.md")}
+"""),
+        ("Millions of points (`scripts/bench_large.sh`)", lambda: f"""
+1, 3 and 10 million points sampled uniformly on Igea (`shared/data/igea/igea.ply`) at run time,
+pcl_simplex with its defaults (no normals; a 20,000-vertex budget whatever the cloud's size) and
+PCL's Poisson at depth 10 given the triangles' exact normals, each in a child process of
+`pcl_simplex_compare` (peak memory includes the parent's pages it inherits, 0.1 to 0.8 GB);
+distances in units of the reference's bounding-box diagonal. Poisson is not run at 10 million.
+
+{table("out/bench/large.md")}
+"""),
+        ("ITK in the same run (`scripts/bench_itk.sh`)", lambda: f"""
+ITK 5.2's `DeformableSimplexMesh3DFilter` and pcl_simplex's Deformer, one thread each, from the same
+initial mesh (the dual of `itk::RegularSphereMeshSource`'s triangulation mapped onto an ellipsoid,
+its object in a 128^3 binary image), millions of vertex-iterations per second; ratio = pcl_simplex
+over ITK. ITK's force is the gradient of the smoothed gradient magnitude read at the vertex;
+pcl_simplex's image force searches each normal line for the iso crossing (within 3 voxels, 12 steps
+each way), its point force the 100,000 points sampled on the ellipsoid (`bench/bench_itk_simplex.cpp`).
+
+{table("out/bench/itk.md")}
 """),
     ]
 
