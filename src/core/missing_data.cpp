@@ -66,7 +66,7 @@ facesAwayFromData(const SimplexMesh& mesh, const ClosestPointQuery& data, double
   for (FaceId f : mesh.faces())
     if (!mesh.isBoundary(f)) {
       faces.push_back(f);
-      const Vec3 c = face_points == FacePoints::Centroid ? faceCentroid(mesh, f) : facePoint(mesh, f);
+      const Vec3 c = facePoint(mesh, f, face_points);
       points.push_back(c);
       // The face point of a face lying on curved data is off it by the face's sagitta,
       // radius^2 |H| / 2 over a sphere of curvature H; twice that is still on the data.

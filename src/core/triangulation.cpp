@@ -35,6 +35,12 @@ solve3(const double A[3][3], const Vec3& b, Vec3& x)
 } // namespace
 
 Vec3
+facePoint(const SimplexMesh& mesh, FaceId f, FacePoints where)
+{
+  return where == FacePoints::Centroid ? faceCentroid(mesh, f) : facePoint(mesh, f);
+}
+
+Vec3
 facePoint(const SimplexMesh& mesh, FaceId f)
 {
   double A[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
@@ -81,9 +87,6 @@ TriangleMesh
 toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std::uint32_t>* hole_vertices,
                FaceProperty<std::uint8_t> omit_faces, FacePoints face_points)
 {
-  const auto point = [&](FaceId f) {
-    return face_points == FacePoints::Centroid ? faceCentroid(mesh, f) : facePoint(mesh, f);
-  };
   TriangleMesh out;
   if (hole_vertices)
     hole_vertices->clear();
@@ -100,7 +103,7 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
       if (!isOutputFace(mesh, f, omit_faces))
         continue;
       const std::uint32_t c = static_cast<std::uint32_t>(out.points.size());
-      out.points.push_back(point(f));
+      out.points.push_back(facePoint(mesh, f, face_points));
       const DartId start = mesh.faceDart(f);
       DartId d = start;
       do {
@@ -123,7 +126,7 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
       out.points.push_back(faceCentroid(mesh, f));
     }
     else
-      out.points.push_back(point(f));
+      out.points.push_back(facePoint(mesh, f, face_points));
   }
   for (VertexId v : mesh.vertices())
     out.triangles.push_back({index[mesh.vertexFace(v, 0).idx()], index[mesh.vertexFace(v, 1).idx()],

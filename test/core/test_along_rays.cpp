@@ -91,9 +91,11 @@ TEST(AlongRays, ChordSplitsMoveNoVertexAndPutNewOnesOnTheEdges)
   ASSERT_GT(r.faces_split, 10u);
   EXPECT_EQ(r.exchanges, 0u);
   EXPECT_VALID(mesh);
-  for (VertexId v : mesh.vertices())
-    if (v.idx() < before.size() && std::find(r.new_vertices.begin(), r.new_vertices.end(), v) == r.new_vertices.end())
+  for (VertexId v : mesh.vertices()) {
+    if (v.idx() < before.size() && std::find(r.new_vertices.begin(), r.new_vertices.end(), v) == r.new_vertices.end()) {
       EXPECT_EQ(norm(mesh.position(v) - before[v.idx()]), 0.0) << "an old vertex moved";
+    }
+  }
   // A new vertex is the midpoint of the edge it split: the mean of two of its neighbours, whose
   // segment it lies on (the third neighbour is its new partner across the face).
   for (VertexId v : r.new_vertices) {
@@ -113,9 +115,11 @@ TEST(AlongRays, CentroidFacePointsAreTheMeansOfTheFacesVertices)
   SimplexMesh mesh = geodesicSphere(3, 1.0);
   const TriangleMesh t = toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, {}, FacePoints::Centroid);
   std::size_t k = mesh.numVertices();
-  for (FaceId f : mesh.faces())
-    if (!mesh.isBoundary(f))
+  for (FaceId f : mesh.faces()) {
+    if (!mesh.isBoundary(f)) {
       EXPECT_LT(norm(t.points[k++] - faceCentroid(mesh, f)), 1e-12);
+    }
+  }
   EXPECT_EQ(k, t.points.size());
 }
 

@@ -43,6 +43,8 @@ enum class FacePoints
 
 /** \brief Point representing face f on the surface (tangent-plane quadric, see file doc). */
 Vec3 facePoint(const SimplexMesh& mesh, FaceId f);
+/** \brief The point of face f that `where` asks for: facePoint() or faceCentroid(). */
+Vec3 facePoint(const SimplexMesh& mesh, FaceId f, FacePoints where);
 
 /** \brief Triangulate mesh.
   * \param[in] mesh the simplex mesh
