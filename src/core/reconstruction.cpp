@@ -115,10 +115,13 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
     result.start = InitialShape::Plane;
     return planeOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)));
   };
+  // A sheet over a pinhole camera's directions is fitted along its rays.
   auto sheet = [&]() {
     result.start = InitialShape::Sheet;
-    return sheetOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)), inputs.viewpoint,
-                           &result.sheet);
+    SimplexMesh s = sheetOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)),
+                                    inputs.viewpoint, &result.sheet);
+    result.along_rays = result.sheet == SheetView::Sensor && inputs.pinhole_view;
+    return s;
   };
   if (params.approach.start == InitialShape::Plane)
     return plane();
@@ -218,8 +221,6 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   fit.border = border;
-  if (result.start == InitialShape::Sheet && result.sheet == SheetView::Sensor && inputs.pinhole_view)
-    result.along_rays = true;
   if (result.along_rays)
     fit.ray_origin = inputs.viewpoint;
   fit.started = fit_start;
