@@ -174,6 +174,10 @@ pcl_simplex with its defaults (no normals; a 20,000-vertex budget whatever the c
 PCL's Poisson at depth 10 given the triangles' exact normals, each in a child process of
 `pcl_simplex_compare` (peak memory includes the parent's pages it inherits, 0.1 to 0.8 GB);
 distances in units of the reference's bounding-box diagonal. Poisson is not run at 10 million.
+Above a million points the data-to-mesh pull (about 15 ns per point and step) runs on a random
+subset of 64 points per budget vertex; smaller clouds keep every point, because a subset changes
+the outcome of fragile fits: the 500-vertex open start over the SOR-filtered bunny scans came out
+broken with subsets of 8, 16 or 64 points per vertex and whole with 32 or with all of them.
 
 {table("out/bench/large.md")}
 """),

@@ -39,12 +39,11 @@ constexpr int kAdaptationCycles = 8;
 constexpr double kMissingEdgeShare = 0.25;
 /** The data-to-mesh pull runs on a random subset of the data when the cloud has more than
   * kPullMinPoints points and more than kPullPointsPerVertex per vertex of the budget: its cost per
-  * step is a fixed time per point (about 15 ns), which at millions of points outweighs the rest of
-  * a step, while a vertex's pull is the mean of its points, whose scatter barely changes past 64 of
-  * them. Smaller clouds keep every point: the subset changes which points pull each vertex, and a
-  * coarse open sheet (500 vertices over the SOR-filtered bunny scans) came out broken with subsets of
-  * 8, 16 or 64 points per vertex and whole with 32 or all: below a million points the pull is
-  * cheap enough not to risk it. */
+  * step is a fixed time per point, which at millions of points outweighs the rest of a step, while
+  * a vertex's pull is the mean of its points, whose scatter barely changes past 64 of them. Smaller
+  * clouds keep every point: a subset changes which points pull each vertex, a coarse open start can
+  * end up differently for it, and below a million points the pull is cheap enough not to risk that
+  * (the measurements are in the README's notes on millions of points). */
 constexpr std::size_t kPullPointsPerVertex = 64;
 constexpr std::size_t kPullMinPoints = 1000000;
 
