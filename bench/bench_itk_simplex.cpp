@@ -96,7 +96,7 @@ sphereTriangles(unsigned int resolution)
 
 /** The same triangulation as pcl_simplex's TriangleMesh, oriented outward. */
 pcl_simplex::TriangleMesh
-toTriangleMesh(const TriangleMeshType& mesh)
+fromItkTriangles(const TriangleMeshType& mesh)
 {
   pcl_simplex::TriangleMesh out;
   for (auto it = mesh.GetPoints()->Begin(); it != mesh.GetPoints()->End(); ++it) {
@@ -230,7 +230,7 @@ main(int argc, char** argv)
   std::printf("|---|---|---|---|---|---|---|\n");
   for (int resolution = 3; resolution <= max_resolution; ++resolution) {
     const auto res = static_cast<unsigned int>(resolution);
-    const pcl_simplex::TriangleMesh own = toTriangleMesh(*sphereTriangles(res));
+    const pcl_simplex::TriangleMesh own = fromItkTriangles(*sphereTriangles(res));
     std::size_t itk_vertices = 0;
     const double itk_per = (itkRun(res, force.GetPointer(), kLong, itk_vertices) -
                             itkRun(res, force.GetPointer(), kShort, itk_vertices)) /
