@@ -9,6 +9,7 @@ add_executable(test_core
   core/test_adaptation.cpp
   core/test_deformation.cpp
   core/test_missing_data.cpp
+  core/test_border_query.cpp
   core/test_outliers.cpp
   core/test_noise.cpp
   core/test_properties.cpp
@@ -25,7 +26,8 @@ add_executable(test_core
   core/test_image_force.cpp
 )
 target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
-target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The internal headers of src/ too: some tests check the core's private parts.
+target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 pcl_simplex_set_warnings(test_core)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 120)
 

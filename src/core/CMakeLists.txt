@@ -16,6 +16,7 @@ add_library(pcl_simplex_core
   fit_stages.cpp
   envelope.cpp
   border_points.cpp
+  border_query.cpp
   plane_start.cpp
   end_contours.cpp
   voxel_grid.cpp

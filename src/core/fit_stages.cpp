@@ -9,6 +9,7 @@
 #include <pcl_simplex/core/outliers.h>
 #include <pcl_simplex/core/subdivision.h>
 
+#include "border_query.h"
 #include "fit_stages.h"
 #include "point_statistics.h"
 
@@ -475,31 +476,20 @@ cleanUp(FitContext& fit, const IntersectionFinder* intersections, Reconstruction
     result.untangled = untangleMesh(fit, intersections);
 }
 
-std::vector<Vec3>
-dataBorder(const std::vector<Vec3>& points, int threads, const std::atomic<bool>* stop)
-{
-  const std::vector<std::uint8_t> flags = detail::findBorderPoints(points, kBorderNeighbors, kBorderRatio, threads, stop);
-  std::vector<Vec3> border;
-  for (std::size_t i = 0; i < flags.size(); ++i)
-    if (flags[i])
-      border.push_back(points[i]);
-  return border;
-}
-
 void
 fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result)
 {
-  // The border of the data, indexed: the contours' targets.
-  const std::vector<Vec3> border = fit.border.valid() ? fit.border.get() : dataBorder(fit.data.points, fit.threads());
-  if (border.empty())
-    return;
-  const std::unique_ptr<ClosestPointQuery> border_query = makeRTreeClosestPoint(border);
+  // The border of the data: the contours' targets, tested near the contours only. The test's
+  // neighbours come from the fit's own index when it built one (an exact k-nearest search; a
+  // caller's index may answer otherwise, an organized image's from its pixel window).
+  const BorderPointQuery border(fit.data.points, fit.data.owned.get(), kBorderNeighbors, kBorderRatio,
+                                fit.threads());
   Run run = fit.last_run;
   run.stage = 5;
   SolverState::of(fit.mesh).stop();
   Deformer deformer(fit.mesh);
   configureDeformer(deformer, fit, run);
-  deformer.setBorderData(border_query.get());
+  deformer.setBorderData(&border);
   const double vertices = static_cast<double>(fit.mesh.numVertices());
   fit.work.run_planned = fit.params.cleanup.contour_iterations * vertices;
   fit.work.run_done = fit.work.after_run = 0.0;

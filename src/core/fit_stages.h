@@ -2,12 +2,9 @@
 // over one FitContext. Not installed.
 #pragma once
 
-#include <atomic>
-
 #include <pcl_simplex/core/reconstruction.h>
 
 #include <chrono>
-#include <future>
 #include <optional>
 #include <memory>
 #include <vector>
@@ -83,8 +80,6 @@ struct FitContext
   std::optional<Vec3> ray_origin;
   /** The output's face points: centroids for a sheet fitted along rays (FacePoints::Centroid). */
   FacePoints facePoints() const { return ray_origin ? FacePoints::Centroid : FacePoints::OnSurface; }
-  /** dataBorder() when it was started before the fit (on another core while the envelope is built). */
-  std::shared_future<std::vector<Vec3>> border;
 };
 
 /** Stage 0: set isolated points aside, choose k from the noise, index the points. */
@@ -103,9 +98,6 @@ void adaptAndRefine(FitContext& fit, ReconstructionResult& result);
 /** Stage 5: untangle (with the given finder, else the core's BVH one), then open the zones far
   * from the data (end contours) and fit their contours. */
 void cleanUp(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
-/** The border points of the data (findBorderPoints()): the targets of the end contours. Gives up
-  * (an incomplete answer) once *stop is set. */
-std::vector<Vec3> dataBorder(const std::vector<Vec3>& points, int threads, const std::atomic<bool>* stop = nullptr);
 /** The end contours' deformation: contour vertices attracted to the border of the data. */
 void fitContours(FitContext& fit, const IntersectionFinder* intersections, ReconstructionResult& result);
 

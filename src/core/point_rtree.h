@@ -11,7 +11,6 @@
 #include <boost/geometry/index/rtree.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
 #include <iterator>
 #include <utility>
@@ -84,14 +83,13 @@ spatialOrder(const std::vector<Vec3>& points)
 }
 
 /** For every point i of points, on threads (0 = OpenMP's default): fn(i, hits) with hits its
-  * `count` nearest entries of tree (i itself among them when tree indexes points). Once *stop is
-  * set (when given), the points left are skipped. The points are visited in a spatial order
-  * (consecutive queries walk the same part of the tree: on millions of points, a random order
-  * spends most of a query waiting for memory); each call of fn is independent of the order. */
+  * `count` nearest entries of tree (i itself among them when tree indexes points). The points are
+  * visited in a spatial order (consecutive queries walk the same part of the tree: on millions of
+  * points, a random order spends most of a query waiting for memory); each call of fn is
+  * independent of the order. */
 template <class Fn>
 void
-forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int count, int threads, Fn&& fn,
-               const std::atomic<bool>* stop = nullptr)
+forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int count, int threads, Fn&& fn)
 {
   namespace bgi = boost::geometry::index;
   const std::vector<std::uint32_t> order = spatialOrder(points);
@@ -101,8 +99,6 @@ forEachNearest(const std::vector<Vec3>& points, const PointRTree& tree, int coun
     std::vector<RTreeEntry> hits;
 #pragma omp for schedule(dynamic, 1024)
     for (long k = 0; k < n; ++k) {
-      if (stop != nullptr && stop->load(std::memory_order_relaxed))
-        continue;
       const std::size_t i = order[static_cast<std::size_t>(k)];
       hits.clear();
       tree.query(bgi::nearest(toRTreePoint(points[i]), static_cast<unsigned>(count)), std::back_inserter(hits));

@@ -6,7 +6,6 @@
 
 #include "point_rtree.h"
 
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -25,10 +24,9 @@ double medianPointSpacing(const std::vector<Vec3>& points, const PointRTree& tre
 double estimateNoiseRatio(const std::vector<Vec3>& points, const PointRTree& tree, int k, std::size_t max_samples,
                           int threads);
 
-/** findBorderPoints() that gives up once *stop is set (then its answer is incomplete): a fit starts
-  * it on another core before it knows whether any hole will need the border. */
-std::vector<std::uint8_t> findBorderPoints(const std::vector<Vec3>& points, int k, double ratio, int threads,
-                                           const std::atomic<bool>* stop);
+/** The border test of findBorderPoints() for a point p and its count nearest other points: their
+  * centroid lies farther than ratio x their mean distance from p. */
+bool isBorderPoint(const Vec3& p, const Vec3* neighbors, int count, double ratio);
 
 } // namespace detail
 } // namespace pcl_simplex

@@ -12,9 +12,7 @@
 #include "fit_stages.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <future>
 #include <cmath>
 #include <string>
 
@@ -200,27 +198,9 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   };
   const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads);
   lap("data");
-  // The envelope's decimation runs on one core: with two or more threads the data's border (the
-  // end contours' targets) is found on another meanwhile.
-  // When the fit ends, whether or not it used the border, the search is told to give up: the guard,
-  // declared after the future, sets the flag before the future's last copy waits for the search;
-  // the flag, declared before both, outlives that wait. On an exception too.
-  std::atomic<bool> border_unneeded{false};
-  std::shared_future<std::vector<Vec3>> border;
-  const struct StopOnExit
-  {
-    std::atomic<bool>& flag;
-    ~StopOnExit() { flag.store(true); }
-  } stop_border{border_unneeded};
-  if (threads > 1 && inputs.initial == nullptr && params.approach.start == InitialShape::Envelope &&
-      params.cleanup.open_missing > 0.0 && params.cleanup.contour_iterations > 0)
-    border = std::async(std::launch::async, [&data, &border_unneeded] {
-               return detail::dataBorder(data.points, 1, &border_unneeded);
-             }).share();
   result.mesh = initialMesh(data, params, inputs, result, threads);
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
-  fit.border = border;
   if (result.along_rays)
     fit.ray_origin = inputs.viewpoint;
   fit.started = fit_start;
