@@ -125,27 +125,36 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
             ReconstructionResult& result, int threads)
 {
   FitData data;
-  // One R-tree over the points serves the isolated-point test, the spacing and the noise ratio
-  // (rebuilt only when isolated points were set aside).
+  // One index serves the isolated-point test, the noise ratio, the spacing and the fit (rebuilt
+  // only when isolated points were set aside); a caller's index may be no exact k-nearest search
+  // (an organized image's answers from its pixel window): then an R-tree serves the statistics.
   requireFinitePoints(points, "reconstruction");
-  std::unique_ptr<PointRTree> tree;
+  const auto makeIndex = [&inputs](const std::vector<Vec3>& p) {
+    std::unique_ptr<ClosestPointQuery> index = inputs.make_query ? inputs.make_query(p) : makeRTreeClosestPoint(p);
+    if (!index)
+      throw InvalidInputError("the closest-point factory returned no index");
+    return index;
+  };
+  std::unique_ptr<ClosestPointQuery> statistics; // the statistics' index when it is not the fit's
   if (inputs.query != nullptr) {
     data.points = points;
     data.query = inputs.query;
+    statistics = makeRTreeClosestPoint(data.points);
   }
   else {
+    std::unique_ptr<ClosestPointQuery> all = makeIndex(points);
     if (params.data.outlier_factor > 0.0) {
       checkIsolatedPointParameters(kOutlierNeighbors, params.data.outlier_factor);
-      tree = std::make_unique<PointRTree>(buildPointRTree(points));
-      const std::vector<std::uint8_t> isolated =
-        detail::findIsolatedPoints(points, *tree, kOutlierNeighbors, params.data.outlier_factor, threads);
+      std::unique_ptr<ClosestPointQuery> exact; // when the factory's index answers fewer neighbours
+      if (all->maxNeighbors() < static_cast<std::size_t>(kOutlierNeighbors) + 1)
+        exact = makeRTreeClosestPoint(points);
+      const std::vector<std::uint8_t> isolated = detail::findIsolatedPoints(
+          points, exact ? *exact : *all, kOutlierNeighbors, params.data.outlier_factor, threads);
       data.points.reserve(points.size());
       for (std::size_t i = 0; i < points.size(); ++i)
         if (!isolated[i])
           data.points.push_back(points[i]);
       result.removed_outliers = points.size() - data.points.size();
-      if (result.removed_outliers > 0)
-        tree.reset();
       if (data.points.size() < kMinFitPoints)
         throw InvalidInputError("only " + std::to_string(data.points.size()) +
                                 " points are left after setting isolated points aside, at least " +
@@ -153,16 +162,19 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
     }
     else
       data.points = points;
-    data.owned = inputs.make_query ? inputs.make_query(data.points) : makeRTreeClosestPoint(data.points);
-    if (!data.owned)
-      throw InvalidInputError("the closest-point factory returned no index");
+    if (result.removed_outliers > 0) {
+      all.reset();
+      all = makeIndex(data.points);
+    }
+    data.owned = std::move(all);
     data.query = data.owned.get();
+    if (data.query->maxNeighbors() < static_cast<std::size_t>(kNoiseNeighbors) + 1)
+      statistics = makeRTreeClosestPoint(data.points);
   }
-  if (!tree)
-    tree = std::make_unique<PointRTree>(buildPointRTree(data.points));
+  const ClosestPointQuery& index = statistics ? *statistics : *data.query;
   int k = params.data.neighbors;
   if (k == 0) {
-    result.noise_ratio = detail::estimateNoiseRatio(data.points, *tree, kNoiseNeighbors, kNoiseSamples, threads);
+    result.noise_ratio = detail::estimateNoiseRatio(data.points, index, kNoiseNeighbors, kNoiseSamples, threads);
     k = neighborsForNoise(result.noise_ratio);
   }
   k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
@@ -171,7 +183,7 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   data.diagonal = computeBounds(data.points).diagonal();
   if (!(data.diagonal > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");
-  data.spacing = detail::medianPointSpacing(data.points, *tree, kSpacingSamples);
+  data.spacing = detail::medianPointSpacing(data.points, index, kSpacingSamples, threads);
   data.pull_subset =
       pullSubset(data.points, std::max(kPullMinPoints, static_cast<std::size_t>(params.max_vertices) * kPullPointsPerVertex));
   return data;

@@ -1,6 +1,7 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/missing_data.h>
+#include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/triangulation.h>
 
 #include "point_rtree.h"
@@ -20,27 +21,33 @@ medianPointSpacing(const std::vector<Vec3>& points, std::size_t max_samples)
   if (points.size() < 2)
     return 0.0;
   requireFinitePoints(points, "medianPointSpacing");
-  return detail::medianPointSpacing(points, detail::buildPointRTree(points), max_samples);
+  return detail::medianPointSpacing(points, *makeRTreeClosestPoint(points), max_samples);
+}
+
+std::vector<std::uint32_t>
+detail::sampleIndices(std::size_t n, std::size_t max_samples)
+{
+  const std::size_t stride = std::max<std::size_t>(1, n / std::max<std::size_t>(1, max_samples));
+  std::vector<std::uint32_t> samples;
+  for (std::size_t i = 0; i < n; i += stride)
+    samples.push_back(static_cast<std::uint32_t>(i));
+  return samples;
 }
 
 double
-detail::medianPointSpacing(const std::vector<Vec3>& points, const PointRTree& tree, std::size_t max_samples)
+detail::medianPointSpacing(const std::vector<Vec3>& points, const ClosestPointQuery& index, std::size_t max_samples,
+                           int threads)
 {
   if (points.size() < 2)
     return 0.0;
-  namespace bgi = boost::geometry::index;
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / std::max<std::size_t>(1, max_samples));
   std::vector<double> nearest;
-  std::vector<detail::RTreeEntry> hit;
-  for (std::size_t i = 0; i < points.size(); i += stride) {
-    hit.clear();
-    // The nearest other point: duplicates of i count (distance 0), i itself does not.
-    tree.query(bgi::nearest(detail::toRTreePoint(points[i]), 1) &&
-                 bgi::satisfies([i](const detail::RTreeEntry& e) { return e.second != i; }),
-               std::back_inserter(hit));
-    if (!hit.empty())
-      nearest.push_back(norm(points[hit.front().second] - points[i]));
-  }
+  // The nearest other point: the second nearest of the index (the first is the point itself, or a
+  // copy of it: duplicates count, at distance 0).
+  forEachNearestPoint(points, sampleIndices(points.size(), max_samples), index, 2, threads,
+                      [&](std::size_t i, const Vec3* hits, std::size_t found) {
+                        if (found == 2)
+                          nearest.push_back(norm(hits[1] - points[i]));
+                      });
   if (nearest.empty())
     return 0.0;
   auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);

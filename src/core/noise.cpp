@@ -1,5 +1,6 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/noise.h>
+#include <pcl_simplex/core/reconstruction.h>
 
 #include "parallel.h"
 #include "point_rtree.h"
@@ -41,62 +42,48 @@ estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_sampl
   if (points.size() <= static_cast<std::size_t>(k))
     return 0.0;
   requireFinitePoints(points, "noise ratio");
-  return detail::estimateNoiseRatio(points, detail::buildPointRTree(points), k, max_samples, threads);
+  return detail::estimateNoiseRatio(points, *makeRTreeClosestPoint(points), k, max_samples, threads);
 }
 
 double
-detail::estimateNoiseRatio(const std::vector<Vec3>& points, const PointRTree& tree, int k, std::size_t max_samples,
-                           int threads)
+detail::estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
+                           std::size_t max_samples, int threads)
 {
   if (points.size() <= static_cast<std::size_t>(k))
     return 0.0;
-  namespace bgi = boost::geometry::index;
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / max_samples);
-  std::vector<std::size_t> samples;
-  for (std::size_t i = 0; i < points.size(); i += stride)
-    samples.push_back(i);
-  const long n = static_cast<long>(samples.size());
-  std::vector<double> spacing(samples.size(), 0.0), residual(samples.size(), 0.0);
-#pragma omp parallel num_threads(detail::threadCount(threads))
-  {
-    std::vector<detail::RTreeEntry> hit;
-#pragma omp for schedule(dynamic, 64)
-    for (long s = 0; s < n; ++s) {
-      const std::size_t i = samples[static_cast<std::size_t>(s)];
-      hit.clear();
-      // The point itself and its k nearest others.
-      tree.query(bgi::nearest(detail::toRTreePoint(points[i]), static_cast<unsigned>(k + 1)), std::back_inserter(hit));
-      Vec3 mean{0, 0, 0};
-      double nearest = std::numeric_limits<double>::infinity();
-      int count = 0;
-      for (const auto& e : hit) {
-        if (e.second == i)
-          continue;
-        mean += points[e.second];
-        nearest = std::min(nearest, norm(points[e.second] - points[i]));
-        ++count;
-      }
-      if (count < 3)
-        continue;
-      mean = mean / static_cast<double>(count);
-      double c00 = 0, c01 = 0, c02 = 0, c11 = 0, c12 = 0, c22 = 0;
-      for (const auto& e : hit) {
-        if (e.second == i)
-          continue;
-        const Vec3 d = points[e.second] - mean;
-        c00 += d.x * d.x;
-        c01 += d.x * d.y;
-        c02 += d.x * d.z;
-        c11 += d.y * d.y;
-        c12 += d.y * d.z;
-        c22 += d.z * d.z;
-      }
-      const double inv = 1.0 / static_cast<double>(count);
-      const double lambda = smallestSymmetricEigenvalue(c00 * inv, c01 * inv, c02 * inv, c11 * inv, c12 * inv, c22 * inv);
-      spacing[static_cast<std::size_t>(s)] = nearest;
-      residual[static_cast<std::size_t>(s)] = std::sqrt(std::max(0.0, lambda));
-    }
-  }
+  std::vector<double> spacing, residual;
+  // The point itself (the nearest hit) and its k nearest others.
+  forEachNearestPoint(
+      points, sampleIndices(points.size(), max_samples), index, k + 1, threads,
+      [&](std::size_t i, const Vec3* hits, std::size_t found) {
+        if (found < 4)
+          return;
+        Vec3 mean{0, 0, 0};
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 1; j < found; ++j) {
+          mean += hits[j];
+          nearest = std::min(nearest, norm(hits[j] - points[i]));
+        }
+        const double count = static_cast<double>(found - 1);
+        mean = mean / count;
+        double c00 = 0, c01 = 0, c02 = 0, c11 = 0, c12 = 0, c22 = 0;
+        for (std::size_t j = 1; j < found; ++j) {
+          const Vec3 d = hits[j] - mean;
+          c00 += d.x * d.x;
+          c01 += d.x * d.y;
+          c02 += d.x * d.z;
+          c11 += d.y * d.y;
+          c12 += d.y * d.z;
+          c22 += d.z * d.z;
+        }
+        const double inv = 1.0 / count;
+        const double lambda =
+            smallestSymmetricEigenvalue(c00 * inv, c01 * inv, c02 * inv, c11 * inv, c12 * inv, c22 * inv);
+        spacing.push_back(nearest);
+        residual.push_back(std::sqrt(std::max(0.0, lambda)));
+      });
+  if (spacing.empty())
+    return 0.0;
   auto median = [](std::vector<double>& v) {
     auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
     std::nth_element(v.begin(), mid, v.end());
