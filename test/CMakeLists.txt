@@ -10,6 +10,7 @@ add_executable(test_core
   core/test_deformation.cpp
   core/test_missing_data.cpp
   core/test_border_query.cpp
+  core/test_point_grid.cpp
   core/test_outliers.cpp
   core/test_noise.cpp
   core/test_properties.cpp

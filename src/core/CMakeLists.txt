@@ -17,6 +17,7 @@ add_library(pcl_simplex_core
   envelope.cpp
   border_points.cpp
   border_query.cpp
+  point_grid.cpp
   plane_start.cpp
   end_contours.cpp
   voxel_grid.cpp

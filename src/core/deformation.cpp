@@ -3,7 +3,7 @@
 #include <pcl_simplex/core/thread_tuner.h>
 
 #include "parallel.h"
-#include "point_rtree.h"
+#include "point_grid.h"
 
 #include <algorithm>
 #include <chrono>
@@ -30,6 +30,9 @@ constexpr double kRequeryFraction = 0.05;
 constexpr double kBorderReach = 2.0;
 /** ... and not at all beyond this multiple of that (a border of another scan is no target). */
 constexpr double kBorderCutoff = 1.5;
+/** Cubes of the vertex grid of the data-to-mesh assignment per vertex, at most (memory: 4 bytes
+  * each; the grid over a mesh is mostly empty space around a surface). */
+constexpr std::size_t kGridCubesPerVertex = 16;
 
 } // namespace
 
@@ -145,25 +148,16 @@ Deformer::computeReverseAttraction()
   reverse_count_.assign(n, 0u);
   if (assignment_revision_ != mesh_.revision() || steps_ - assigned_step_ >= params_.reassign_every ||
       assignment_.size() != pts.size()) {
-    // Exact assignment through an R-tree over the live vertices (Boost.Geometry, bulk-loaded);
-    // its nearest query costs O(log V) however far the data point is.
-    namespace bgi = boost::geometry::index;
+    // Exact assignment through a grid of cubes about an edge wide over the live vertices: a
+    // point near the mesh finds its vertex in the first shells of cubes around it.
     live_.clear();
     for (VertexId v : mesh_.vertices())
       live_.push_back(v.idx());
-    const detail::PointRTree tree = detail::buildPointRTree(pos, &live_);
+    const detail::PointGrid grid(pos, live_, reference_edge_, kGridCubesPerVertex * std::max<std::size_t>(live_.size(), 512));
     assignment_.resize(pts.size());
-    const double r2 = radius * radius;
-#pragma omp parallel num_threads(threads_)
-    {
-      std::vector<detail::RTreeEntry> hit;
-#pragma omp for schedule(dynamic, 512)
-      for (long i = 0; i < m; ++i) {
-        hit.clear();
-        tree.query(bgi::nearest(detail::toRTreePoint(pts[i]), 1), std::back_inserter(hit));
-        assignment_[i] = (!hit.empty() && squaredNorm(pos[hit[0].second] - pts[i]) <= r2) ? hit[0].second : kInvalidIndex;
-      }
-    }
+#pragma omp parallel for schedule(dynamic, 512) num_threads(threads_)
+    for (long i = 0; i < m; ++i)
+      assignment_[i] = grid.nearest(pts[i], radius);
     assigned_step_ = steps_;
     rebuilt_ = true;
     assignment_revision_ = mesh_.revision();
