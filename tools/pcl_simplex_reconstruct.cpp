@@ -310,7 +310,7 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
     print_info("  self-intersecting triangles: %zu (-untangle 0: not removed)\n", crossing);
   }
   if (r.start == pcl_simplex::InitialShape::Envelope)
-    print_info("  started from the envelope of the data: genus %ld, %zu components (voxel %g, closing radius %d)\n",
+    print_info("  started from the envelope of the data: genus %ld, %zu components (voxel %g, closing radius %g)\n",
                r.envelope.genus, r.envelope.components, r.envelope.voxel, r.envelope.closing_radius);
   else if (r.start == pcl_simplex::InitialShape::Sheet)
     print_info("  started from an open sheet draped over the data %s\n",

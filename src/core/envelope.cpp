@@ -9,6 +9,7 @@
 #include <pcl_simplex/core/topology_operators.h>
 #include <pcl_simplex/core/validation.h>
 
+#include "point_grid.h"
 #include "voxel_grid.h"
 
 #include "parallel.h"
@@ -34,6 +35,16 @@ using detail::VoxelGrid;
 /** The grid never has more voxels than this (a coarser voxel is used instead): 64 M bytes of
   * flags and 256 MB of distances at the most. */
 constexpr std::size_t kMaxVoxels = 64u << 20;
+/** The first shell radii tried, in voxels (then 3, 5, 8, 12, ...: each about 1.5 times the last),
+  * measured to the points themselves. A shell thinner than two voxels (0.75: 1.5 across) stops a
+  * 6-connected flood fill when the points are much denser than the voxels, the case of a complete
+  * sample (0.6 leaves holes where the random sampling thins); sparser points, and scan holes, need
+  * the wider ones. From 3 voxels on, the distance to the occupied voxels' centres stands in for it
+  * (its rounding, up to half a voxel diagonal, is small against the radius, and the exact search
+  * grows with the cube of the radius). */
+constexpr std::array<double, 4> kFirstRadii = {0.75, 1.0, 1.5, 2.0};
+/** Half the diagonal of a voxel, in voxels: the farthest a point lies from its voxel's centre. */
+constexpr double kHalfVoxelDiagonal = 0.8660254037844386;
 
 /** Marching tetrahedra over the grid nodes (voxel centres) on the scalar g (inside where g > 0),
   * each cube split into the 6 tetrahedra of its Kuhn triangulation (the same diagonal on shared
@@ -305,20 +316,61 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
     h *= 1.25;
   }
   env.voxel = h;
-  const int r_limit = std::max(1, static_cast<int>(std::ceil(params.max_closing * diag / h)));
+  const double r_limit = std::max(1.0, std::ceil(params.max_closing * diag / h));
   std::vector<std::uint8_t> occupied(grid.size(), 0);
   for (const Vec3& p : points) {
     const Vec3 q = (p - grid.origin) / h;
     occupied[grid.index(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)),
                         static_cast<int>(std::lround(q.z)))] = 1;
   }
+  // Distances from the voxel centres to the points themselves, not to the centres of the voxels
+  // that hold them (which add up to half a voxel diagonal): a voxel is in the shell of radius r
+  // when a point lies within r voxels of its centre. The transform over the occupied voxels gives
+  // the band where that can hold (within r + 0.87 voxels); there the points are searched.
   const std::vector<float> to_data = detail::squaredDistanceTransform(grid, occupied, params.threads);
+  std::vector<std::uint32_t> all(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    all[i] = static_cast<std::uint32_t>(i);
+  const detail::PointGrid point_grid(points, all, h, grid.size());
+  std::vector<float> to_points(grid.size(), -1.0f); // in voxels; -1: not searched yet
+  double searched = 0.0;                            // radius up to which to_points is known
+  const auto searchBand = [&](double r) {
+    const float band = static_cast<float>((r + kHalfVoxelDiagonal) * (r + kHalfVoxelDiagonal));
+    const long n = static_cast<long>(grid.size());
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(detail::threadCount(params.threads))
+    for (long v = 0; v < n; ++v) {
+      if (to_data[static_cast<std::size_t>(v)] > band || to_points[static_cast<std::size_t>(v)] >= 0.0f)
+        continue;
+      const std::size_t u = static_cast<std::size_t>(v);
+      const int i = static_cast<int>(u % static_cast<std::size_t>(grid.nx));
+      const int j = static_cast<int>((u / static_cast<std::size_t>(grid.nx)) % static_cast<std::size_t>(grid.ny));
+      const int k = static_cast<int>(u / (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
+      const Vec3 c = grid.centre(i, j, k);
+      const std::uint32_t near = point_grid.nearest(c, r * h);
+      if (near != kInvalidIndex)
+        to_points[u] = static_cast<float>(norm(points[near] - c) / h);
+    }
+    searched = r;
+  };
   std::vector<std::uint8_t> shell(grid.size()), outside;
-  int radius = 0;
-  for (int r = 1; r <= r_limit; r = std::max(r + 1, static_cast<int>(std::lround(r * 1.5)))) {
-    const float r2 = static_cast<float>(r) * static_cast<float>(r) + 1e-3f;
-    for (std::size_t v = 0; v < grid.size(); ++v)
-      shell[v] = to_data[v] <= r2 ? 1 : 0;
+  double radius = 0.0;
+  for (std::size_t step = 0;; ++step) {
+    const double r = step < kFirstRadii.size() ? kFirstRadii[step] : std::max(radius + 1.0, std::round(1.5 * radius));
+    if (r > r_limit)
+      break;
+    if (r <= kFirstRadii.back()) {
+      // The voxels with no point within the last radius may have one within r: searched to one
+      // voxel (where complete samples stop), then to the last exact radius at once.
+      if (r > searched)
+        searchBand(r <= 1.0 ? 1.0 : kFirstRadii.back());
+      for (std::size_t v = 0; v < grid.size(); ++v)
+        shell[v] = to_points[v] >= 0.0f && to_points[v] <= static_cast<float>(r) ? 1 : 0;
+    }
+    else {
+      const float r2 = static_cast<float>(r * r) + 1e-3f;
+      for (std::size_t v = 0; v < grid.size(); ++v)
+        shell[v] = to_data[v] <= r2 ? 1 : 0;
+    }
     outside = detail::floodFill(grid, shell);
     std::size_t solid = 0, interior = 0;
     for (std::size_t v = 0; v < grid.size(); ++v)
@@ -326,24 +378,26 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
         ++solid;
         interior += !shell[v];
       }
+    radius = r;
     if (solid > 0 && static_cast<double>(interior) >= params.min_interior * static_cast<double>(solid)) {
-      radius = r;
+      env.closing_radius = r;
       break;
     }
   }
-  if (radius == 0) {
-    env.reason = "the points enclose no volume up to a closing radius of " + std::to_string(r_limit) +
+  if (env.closing_radius == 0.0) {
+    env.reason = "the points enclose no volume up to a closing radius of " + std::to_string(static_cast<int>(r_limit)) +
                  " voxels (an open scan, a single view or a flat object)";
     return env;
   }
-  env.closing_radius = radius;
-  // Signed distance to the boundary of the solid, eroded by radius - 1 voxels: > 0 inside.
+  radius = env.closing_radius;
+  // Signed distance to the boundary of the solid, eroded by radius - 1 voxels (dilated below one
+  // voxel): the surface about a voxel outside the data. > 0 inside.
   std::vector<std::uint8_t> inside(grid.size());
   for (std::size_t v = 0; v < grid.size(); ++v)
     inside[v] = outside[v] ? 0 : 1;
   const std::vector<float> to_outside = detail::squaredDistanceTransform(grid, outside, params.threads);
   const std::vector<float> to_inside = detail::squaredDistanceTransform(grid, inside, params.threads);
-  const float erosion = static_cast<float>(radius - 1);
+  const float erosion = static_cast<float>(radius - 1.0);
   std::vector<float> g(grid.size());
   for (std::size_t v = 0; v < grid.size(); ++v) {
     float s = inside[v] ? std::sqrt(to_outside[v]) - erosion : -std::sqrt(to_inside[v]) - erosion;

@@ -121,3 +121,25 @@ TEST(Envelope, DecimationKeepsTheTopology)
   EXPECT_VALID(m);
   EXPECT_EQ(validate(m).topology.genus, genus);
 }
+
+TEST(Envelope, KeepsPartsThreeVoxelsApartApart)
+{
+  // Two unit spheres 3 voxels apart (complete samples: the shell closes at 0.75 voxel, measured to
+  // the points): two components. Distances to the centres of the voxels holding the points would
+  // reach up to 1.87 voxels from each, and bridge the gap.
+  const double gap = 0.15;
+  std::vector<Vec3> pts;
+  for (const Vec3& p : spherePoints(30000, 1.0, 8))
+    pts.push_back(p + Vec3{-1.0 - gap / 2, 0.0, 0.0});
+  for (const Vec3& p : spherePoints(30000, 1.0, 9))
+    pts.push_back(p + Vec3{1.0 + gap / 2, 0.0, 0.0});
+  EnvelopeParams params;
+  params.resolution = 100;
+  const Envelope env = buildEnvelope(pts, medianPointSpacing(pts), params);
+  ASSERT_TRUE(env.ok) << env.reason;
+  ASSERT_GT(env.voxel, 0.0);
+  EXPECT_GE(gap / env.voxel, 2.9) << "the gap is 3 voxels";
+  EXPECT_LE(env.closing_radius, 1.0);
+  EXPECT_EQ(env.components, 2u);
+  EXPECT_EQ(env.genus, 0);
+}

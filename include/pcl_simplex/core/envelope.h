@@ -6,11 +6,12 @@
  * touches no data. The envelope starts the fit from a closed surface that already has the data's
  * genus, the "shrink-wrapping" start of Kobbelt et al. (1999):
  *  1. the points are rasterised in a voxel grid (voxel h, from the resolution and the spacing);
- *  2. the occupied voxels are dilated by r voxels and the grid is flood-filled from outside; r grows
- *     (1, 2, 3, 5, 8, ...) until the dilated shell encloses an interior, which closes scan holes
- *     narrower than about 2 r voxels (a complete sample closes at r = 1 or 2);
+ *  2. the shell of voxels whose centre lies within r voxels of a point is flood-filled from
+ *     outside; r grows (0.75, 1, 1.5, 2, 3, 5, 8, ...) until the shell encloses an interior, which
+ *     closes scan holes narrower than about 2 r voxels (a complete sample closes at r = 0.75 or 1:
+ *     parts more than about 2.5 voxels apart stay apart);
  *  3. the filled solid (everything the flood fill did not reach) is eroded back by r - 1 voxels
- *     (a morphological closing), and its surface is extracted by marching tetrahedra on the signed
+ *     (a morphological closing; below r = 1 a dilation), and its surface is extracted by marching tetrahedra on the signed
  *     distance to the outside (a closed, consistently oriented 2-manifold by construction);
  *  4. components smaller than a fraction of the largest are dropped, the triangle mesh is taken to
  *     its dual simplex mesh and decimated by edge removals (removeEdge(), which keeps the topology)
@@ -58,7 +59,7 @@ struct Envelope
   bool ok = false;            ///< an envelope was built
   std::string reason;         ///< why not, when !ok
   double voxel = 0.0;         ///< voxel size used (absolute)
-  int closing_radius = 0;     ///< r, in voxels
+  double closing_radius = 0.0; ///< r, in voxels
   std::size_t triangles = 0;  ///< triangles of the extracted surface, before decimation
   long genus = 0;             ///< genus of the result (summed over its components)
   std::size_t components = 0;
