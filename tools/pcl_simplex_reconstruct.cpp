@@ -260,7 +260,11 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   if (!s.quiet)
     simplex.setProgressInfoCallback([&](const pcl_simplex::ProgressInfo& info) {
       const auto now = std::chrono::steady_clock::now();
-      if (now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
+      if (info.stage == 0) { // start-up: each step as it ends
+        drew = true;
+        std::fprintf(stderr, "\r  [stage 0] %s (%.1f s)%-60s", info.task != nullptr ? info.task : "start-up", info.elapsed, "");
+      }
+      else if (now - start > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(500)) {
         last = now;
         drew = true;
         std::fprintf(stderr, "\r  [stage %d] iteration %5d  %zu vertices  mean distance %.4g  %3.0f %%, ~%.0f s left (estimate)   ",

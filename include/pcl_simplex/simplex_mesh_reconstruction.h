@@ -175,8 +175,9 @@ public:
     progress_ = std::move(cb);
   }
   /** \brief Same, with everything the core reports: stage, level, vertices, residual, elapsed
-    *  seconds and the estimate of the seconds left (pcl_simplex::ProgressInfo). Replaces a callback
-    *  set by setProgressCallback() and the other way round. */
+    *  seconds and the estimate of the seconds left (pcl_simplex::ProgressInfo), and before the
+    *  iterations the start-up steps (stage 0, ProgressInfo::task). Replaces a callback set by
+    *  setProgressCallback() and the other way round. */
   inline void setProgressInfoCallback(pcl_simplex::ProgressCallback cb)
   {
     progress_ = nullptr;

@@ -120,10 +120,27 @@ FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionPar
   initial_face_area = area / static_cast<double>(std::max<std::size_t>(1, mesh.numSurfaceFaces()));
 }
 
+bool
+reportStartup(const ReconstructionInputs& inputs, std::chrono::steady_clock::time_point started, const char* task)
+{
+  if (!inputs.progress)
+    return true;
+  ProgressInfo info;
+  info.stage = 0;
+  info.task = task;
+  info.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return inputs.progress(info);
+}
+
 FitData
 prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params, const ReconstructionInputs& inputs,
-            ReconstructionResult& result, int threads)
+            ReconstructionResult& result, int threads, std::chrono::steady_clock::time_point started, bool* cancelled)
 {
+  const auto report = [&](const char* task) {
+    if (!*cancelled && !reportStartup(inputs, started, task))
+      *cancelled = true;
+    return !*cancelled;
+  };
   FitData data;
   // One index serves the isolated-point test, the noise ratio, the spacing and the fit (rebuilt
   // only when isolated points were set aside); a caller's index may be no exact k-nearest search
@@ -143,6 +160,8 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   }
   else {
     std::unique_ptr<ClosestPointQuery> all = makeIndex(points);
+    if (!report("points indexed"))
+      return data;
     if (params.data.outlier_factor > 0.0) {
       checkIsolatedPointParameters(kOutlierNeighbors, params.data.outlier_factor);
       std::unique_ptr<ClosestPointQuery> exact; // when the factory's index answers fewer neighbours
@@ -155,6 +174,8 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
         if (!isolated[i])
           data.points.push_back(points[i]);
       result.removed_outliers = points.size() - data.points.size();
+      if (!report("isolated points set aside"))
+        return data;
       if (data.points.size() < kMinFitPoints)
         throw InvalidInputError("only " + std::to_string(data.points.size()) +
                                 " points are left after setting isolated points aside, at least " +
@@ -186,6 +207,7 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   data.spacing = detail::medianPointSpacing(data.points, index, kSpacingSamples, threads);
   data.pull_subset =
       pullSubset(data.points, std::max(kPullMinPoints, static_cast<std::size_t>(params.max_vertices) * kPullPointsPerVertex));
+  report("noise and spacing estimated");
   return data;
 }
 
@@ -224,26 +246,40 @@ configureDeformer(Deformer& deformer, const FitContext& fit, const Run& run)
   deformer.setThreadTuner(&fit.tuner);
 }
 
-/** Upper bound of the vertex-iterations of the runs that follow run: each run's maximum iterations
-  * times its vertices (uniform levels multiply them by 4; refinement passes, at most the passes
-  * left and at the budget at most the coarsening cycles left, and the contours work at the budget). */
+/** The vertex-iterations of the runs that follow run, at their maximum iterations: uniform levels
+  * multiply the vertices by 4; refinement passes, as many as adaptAndRefine() expects
+  * (WorkTally::passes_expected), before the first one the passes the budget needs if each pass
+  * doubled the vertices (the most a pass can: every face split once) plus one coarsening cycle;
+  * the contours' iterations at the budget. */
 double
 plannedAfter(const FitContext& fit, const Run& run)
 {
   const ReconstructionParams& p = fit.params;
   const double budget = static_cast<double>(fit.budget);
   double after = 0.0;
+  double v = static_cast<double>(fit.mesh.numVertices());
   if (run.stage <= 2) {
     // The approach runs on level 0's mesh; uniform level l has 4^l times its vertices.
-    double v = static_cast<double>(fit.mesh.numVertices()) * (run.stage == 2 ? 4.0 : 1.0);
+    v *= run.stage == 2 ? 4.0 : 1.0;
     for (int level = run.stage == 1 ? 0 : run.level + 1; level < fit.levels; ++level, v *= 4.0)
       after += p.dynamics.iterations * v;
+    v /= 4.0; // the last level's vertices, where refinement starts
   }
   if (run.stage <= 4 && p.refinement.threshold > 0.0) {
-    int passes_left = run.stage <= 2 ? p.refinement.passes : std::max(0, p.refinement.passes - run.pass - 1);
-    if (run.stage == 4)
-      passes_left = std::min(passes_left, run.cycles_left);
-    after += passes_left * static_cast<double>(p.refinement.iterations) * budget;
+    const int passes_left = run.stage <= 2 ? p.refinement.passes : std::max(0, p.refinement.passes - run.pass - 1);
+    double passes = 0.0, cycles = 0.0;
+    if (fit.work.passes_expected >= 0.0 && run.stage >= 3) {
+      passes = fit.work.passes_expected;
+      cycles = fit.work.cycles_expected;
+    }
+    else {
+      cycles = p.coarsening.threshold > 0.0 && p.coarsening.cycles > 0 ? 1.0 : 0.0;
+      passes = (budget > v && v > 0.0 ? std::ceil(std::log2(budget / v)) : 0.0) + cycles;
+    }
+    passes = std::min(passes, static_cast<double>(passes_left));
+    cycles = std::min(cycles, passes);
+    const double full = p.refinement.iterations * budget, half = std::max(1, p.refinement.iterations / 2) * budget;
+    after += (passes - cycles) * full + cycles * half;
   }
   if (run.stage <= 4 && p.cleanup.open_missing > 0.0)
     after += p.cleanup.contour_iterations * budget;
@@ -416,6 +452,8 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
   // non-convex one, and its fan may then cross its neighbours' (SplitPlacement::Chord).
   int cycles_left = p.coarsening.threshold > 0.0 && !fit.ray_origin ? p.coarsening.cycles : 0;
   double cycle_total = -1.0; // total criterion when the last coarsening cycle started (-1: none yet)
+  double last_gain = -1.0;   // relative decrease of the total over the last cycle (-1: none yet)
+  double cycles_expected = cycles_left > 0 ? 1.0 : 0.0;
   for (int pass = 0; pass < p.refinement.passes && !fit.cancelled; ++pass) {
     // At the vertex budget: coarsen flat, well-fitted regions (while cycles are left) to free
     // vertices for the faces that still fit badly, else stop.
@@ -427,6 +465,16 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
       const double total = std::accumulate(criterion.begin(), criterion.end(), 0.0);
       if (cycle_total >= 0.0 && total > (1.0 - p.coarsening.min_gain) * cycle_total)
         break;
+      // The cycles go on while each lowers the total by min_gain: with two gains, their ratio
+      // extrapolates when that ends; with one, one more cycle is expected.
+      if (cycle_total > 0.0) {
+        const double gain = 1.0 - total / cycle_total;
+        const double ratio = last_gain > 0.0 ? gain / last_gain : 0.0;
+        cycles_expected = ratio > 0.0 && ratio < 1.0
+                            ? std::max(0.0, std::ceil(std::log(p.coarsening.min_gain / gain) / std::log(ratio)))
+                            : 1.0;
+        last_gain = gain;
+      }
       cycle_total = total;
       const std::size_t before = fit.mesh.numVertices();
       coarsen(fit.mesh, criterion, p.coarsening.threshold * threshold,
@@ -437,10 +485,18 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
       ++result.coarsening_cycles;
       criterion = currentCriterion(fit, dp);
     }
+    const std::size_t before_refine = fit.mesh.numVertices();
     const RefineResult rr = refine(fit.mesh, criterion, threshold, fit.budget, {},
                                    fit.ray_origin ? SplitPlacement::Chord : SplitPlacement::Surface);
     if (rr.faces_split == 0)
       break;
+    // The passes still expected: to the budget at this pass's growth, then the cycles.
+    const double grown = static_cast<double>(fit.mesh.numVertices()), budget = static_cast<double>(fit.budget);
+    const double growth = grown / static_cast<double>(std::max<std::size_t>(1, before_refine));
+    const double to_budget =
+        at_budget || grown + 2.0 > budget ? 0.0 : (growth > 1.001 ? std::ceil(std::log(budget / grown) / std::log(growth)) : p.refinement.passes);
+    fit.work.cycles_expected = std::min(cycles_expected, static_cast<double>(std::max(0, cycles_left)));
+    fit.work.passes_expected = to_budget + fit.work.cycles_expected;
     ++result.refinement_passes;
     result.refined_faces += rr.faces_split;
     // After a coarsening cycle half the iterations do: the mesh already matches the data nearly

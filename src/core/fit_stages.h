@@ -50,6 +50,11 @@ struct WorkTally
   double after_run = 0;      ///< the maximum of the runs after the current one
   double finished_planned = 0, finished_done = 0; ///< of the finished runs
   double fraction_done = 0;  ///< last reported (reports never go back)
+  /** Refinement passes expected to follow the current one (to the budget, then coarsening cycles
+    * until their gain fades), from what the passes so far did; -1 before the first pass. */
+  double passes_expected = -1;
+  /** Of those, the coarsening cycles (run with half the iterations). */
+  double cycles_expected = 0;
   std::chrono::steady_clock::time_point first_step; ///< when the first run began: the rate's start
 };
 
@@ -82,9 +87,15 @@ struct FitContext
   FacePoints facePoints() const { return ray_origin ? FacePoints::Centroid : FacePoints::OnSurface; }
 };
 
-/** Stage 0: set isolated points aside, choose k from the noise, index the points. */
+/** A stage-0 report (ProgressInfo::task) to inputs.progress, if any, with the seconds since started;
+  * false when it asks to cancel. */
+bool reportStartup(const ReconstructionInputs& inputs, std::chrono::steady_clock::time_point started,
+                   const char* task);
+/** Stage 0: set isolated points aside, choose k from the noise, index the points (reporting each
+  * step through reportStartup(); *cancelled set when a report cancels, and the rest skipped). */
 FitData prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
-                    const ReconstructionInputs& inputs, ReconstructionResult& result, int threads);
+                    const ReconstructionInputs& inputs, ReconstructionResult& result, int threads,
+                    std::chrono::steady_clock::time_point started, bool* cancelled);
 /** Before stage 1, for a sheet draped over the data (sheetOverPoints): open the zones whose face
   * points are off the data, the sheet's spans over gaps and depth steps, so that the approach
   * does not fold them onto the data beside them. \return the holes opened. */

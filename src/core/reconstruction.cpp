@@ -196,9 +196,19 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
     result.stage_times.push_back({stage, std::chrono::duration<double>(now - clock).count()});
     clock = now;
   };
-  const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads);
+  bool cancelled = false;
+  const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads, fit_start, &cancelled);
   lap("data");
+  if (cancelled) {
+    result.cancelled = true;
+    return result;
+  }
   result.mesh = initialMesh(data, params, inputs, result, threads);
+  if (!detail::reportStartup(inputs, fit_start, "initial mesh built")) {
+    result.mesh = SimplexMesh();
+    result.cancelled = true;
+    return result;
+  }
   detail::FitContext fit(result.mesh, data, params, inputs.progress, tuner);
   fit.normal_line = inputs.normal_line;
   if (result.along_rays)

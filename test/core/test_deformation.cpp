@@ -348,11 +348,19 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   bool monotone = true, bounded = true;
   ReconstructionInputs in;
   in.query = &data;
+  std::vector<std::string> startup;
   in.progress = [&](const ProgressInfo& info) {
+    // Start-up steps come first, named; then one report per iteration.
+    if (info.stage == 0) {
+      monotone = monotone && calls == 0 && info.task != nullptr && info.elapsed >= previous.elapsed;
+      startup.emplace_back(info.task != nullptr ? info.task : "");
+      previous.elapsed = info.elapsed;
+      return true;
+    }
     ++calls;
     // Time and the share done only go forward; the estimate of what is left is a finite duration.
     monotone = monotone && info.elapsed >= previous.elapsed && info.fraction_done >= previous.fraction_done &&
-               info.iteration > previous.iteration;
+               info.iteration > previous.iteration && info.task == nullptr;
     bounded = bounded && info.fraction_done >= 0.0 && info.fraction_done <= 1.0 && info.seconds_left >= 0.0 &&
               std::isfinite(info.seconds_left);
     if (first_fraction < 0.0)
@@ -382,10 +390,35 @@ TEST(Reconstruction, FitsAnEllipsoidThroughTheSchedule)
   EXPECT_LE(r.mesh.numVertices(), 800u); // never above max_vertices
   EXPECT_TRUE(r.mesh.isClosed());
   EXPECT_EQ(calls, r.iterations);
+  // A given index: the statistics, then the initial mesh.
+  EXPECT_EQ(startup, (std::vector<std::string>{"noise and spacing estimated", "initial mesh built"}));
   double mean = 0.0;
   for (VertexId v : r.mesh.vertices())
     mean += ellipsoidDistance(r.mesh.position(v), a, b, c);
   EXPECT_LT(mean / r.mesh.numVertices(), 0.01 * c);
+}
+
+TEST(Reconstruction, CancelsDuringTheStartUp)
+{
+  // Cancelled at the first start-up report (the points indexed): no mesh, nothing else run.
+  const std::vector<Vec3> pts = ellipsoidPoints(3000, 1.0, 1.0, 1.0, 13);
+  ReconstructionParams p;
+  p.max_vertices = 500;
+  ReconstructionInputs in;
+  std::vector<std::string> tasks;
+  int steps = 0;
+  in.progress = [&](const ProgressInfo& info) {
+    if (info.stage == 0)
+      tasks.emplace_back(info.task);
+    else
+      ++steps;
+    return false;
+  };
+  const ReconstructionResult r = reconstructSurface(pts, p, in);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.mesh.numVertices(), 0u);
+  EXPECT_EQ(tasks, (std::vector<std::string>{"points indexed"}));
+  EXPECT_EQ(steps, 0);
 }
 
 namespace {

@@ -339,9 +339,12 @@ TEST(SimplexMeshReconstruction, ProgressInfoCallbackSeesTheCoresReportAndCancels
   int calls = 0;
   double elapsed = -1.0;
   s.setProgressInfoCallback([&](const pcl_simplex::ProgressInfo& info) {
+    EXPECT_GE(info.elapsed, elapsed);
+    elapsed = info.elapsed;
+    if (info.stage == 0) // start-up steps: no mesh yet
+      return true;
     ++calls;
     EXPECT_GE(info.vertices, 20u);
-    EXPECT_GE(info.elapsed, elapsed);
     EXPECT_GE(info.seconds_left, 0.0);
     elapsed = info.elapsed;
     return info.iteration < 5;

@@ -205,21 +205,26 @@ struct ProgressInfo
   int iteration = 0;        ///< iterations done so far (all stages)
   int level = 0;            ///< refinement level
   int levels = 1;           ///< number of uniform levels of this run
-  int stage = 1;            ///< 1 approach, 2 uniform levels, 3 refinement, 4 coarsening cycle, 5 end contours
+  /** \brief 0 start-up (the data's statistics and index, the initial mesh: reported after each
+    *  step, see task), 1 approach, 2 uniform levels, 3 refinement, 4 coarsening cycle, 5 end contours. */
+  int stage = 1;
+  /** \brief At stage 0, the start-up step just done (else null). */
+  const char* task = nullptr;
   std::size_t vertices = 0;
   double residual = 0;      ///< mean vertex-to-data distance
   double displacement = 0;  ///< mean displacement / mean edge length
   double elapsed = 0;       ///< seconds since the fit started
-  /** \brief Estimated seconds left, on the pessimistic side: the schedule's remaining iterations
-    *  (each run's maximum times the vertices it will have, scaled by the share of their maximum
-    *  that the finished runs needed; the adaptive stage counted with all its passes) at the
-    *  seconds per vertex-iteration measured so far (the work between runs included in that rate).
-    *  Adaptive refinement that stops early ends the fit sooner. */
+  /** \brief Estimated seconds left: the schedule's remaining iterations (each run's maximum times
+    *  the vertices it will have, scaled by the share of their maximum that the finished runs
+    *  needed; the refinement passes the budget and the fading gain of the coarsening cycles let
+    *  expect so far) at the seconds per vertex-iteration measured so far (the work between runs
+    *  included in that rate). */
   double seconds_left = 0;
   /** \brief elapsed / (elapsed + seconds_left), never decreasing during a fit. */
   double fraction_done = 0;
 };
-/** \brief Return false to cancel the fit (the current mesh is returned, cancelled = true). */
+/** \brief Return false to cancel the fit (the current mesh is returned, cancelled = true; at stage 0
+  *  an empty one). */
 using ProgressCallback = std::function<bool(const ProgressInfo&)>;
 
 /** \brief Builds the index of the (filtered) data points. */

@@ -88,7 +88,7 @@ SimplexMeshReconstruction<PointInT>::fit()
       inputs.progress = progress_info_;
     else if (progress_)
       inputs.progress = [this](const pcl_simplex::ProgressInfo& info) {
-        return progress_(info.iteration, info.stage, info.residual);
+        return info.stage == 0 || progress_(info.iteration, info.stage, info.residual); // iterations only
       };
     result_ = pcl_simplex::reconstructSurface(points, params_, inputs);
     if (result_.removed_outliers > 0)
