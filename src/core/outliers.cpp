@@ -3,13 +3,23 @@
 #include <pcl_simplex/core/reconstruction.h>
 
 #include "parallel.h"
+#include "point_grid.h"
 #include "point_rtree.h"
 #include "point_statistics.h"
 
 #include <algorithm>
+#include <numeric>
 #include <string>
 
 namespace pcl_simplex {
+
+namespace {
+
+/** Points whose k-th neighbour distance gives the isolated-point test's median, at most (the median
+  * of a hundred thousand is within a fraction of a percent of the whole cloud's). */
+constexpr std::size_t kIsolatedSamples = 100000;
+
+} // namespace
 
 void
 checkIsolatedPointParameters(int k, double factor)
@@ -37,22 +47,33 @@ findIsolatedPoints(const std::vector<Vec3>& points, const ClosestPointQuery& ind
   std::vector<std::uint8_t> isolated(points.size(), 0);
   if (points.size() <= static_cast<std::size_t>(k))
     return isolated;
-  std::vector<double> kth(points.size(), 0.0);
-  // The point itself is among its k + 1 nearest. In a spatial order: consecutive queries walk the
-  // same part of the index (on millions of points a random order waits for memory).
-  forEachNearestPoint(points, spatialOrder(points), index, k + 1, threads,
+  // The limit: factor x the median distance to the k-th nearest other point, over every point up
+  // to kIsolatedSamples of them, else over that many spread evenly through the cloud (the point
+  // itself is among its k + 1 nearest).
+  std::vector<double> kth;
+  forEachNearestPoint(points, sampleIndices(points.size(), kIsolatedSamples), index, k + 1, threads,
                       [&](std::size_t i, const Vec3* hits, std::size_t found) {
                         double far = 0.0;
                         for (std::size_t j = 0; j < found; ++j)
                           far = std::max(far, norm(hits[j] - points[i]));
-                        kth[i] = far;
+                        kth.push_back(far);
                       });
-  std::vector<double> sorted = kth;
-  auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-  std::nth_element(sorted.begin(), mid, sorted.end());
+  auto mid = kth.begin() + static_cast<std::ptrdiff_t>(kth.size() / 2);
+  std::nth_element(kth.begin(), mid, kth.end());
   const double limit = factor * *mid;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    isolated[i] = kth[i] > limit ? 1 : 0;
+  // A point is isolated when fewer than k others lie within the limit: counted in a grid of cubes
+  // as wide as the limit, where a point on the surface finds its k in its own cube or the next.
+  std::vector<std::uint32_t> all(points.size());
+  std::iota(all.begin(), all.end(), 0u);
+  const PointGrid grid(points, all, limit, points.size());
+  const long n = static_cast<long>(points.size());
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(threadCount(threads))
+  for (long i = 0; i < n; ++i)
+    isolated[static_cast<std::size_t>(i)] =
+        grid.countWithin(points[static_cast<std::size_t>(i)], limit, static_cast<std::size_t>(k), static_cast<std::uint32_t>(i)) <
+            static_cast<std::size_t>(k)
+          ? 1
+          : 0;
   return isolated;
 }
 

@@ -113,5 +113,32 @@ PointGrid::nearest(const Vec3& q, double max_distance) const
   }
 }
 
+std::size_t
+PointGrid::countWithin(const Vec3& q, double max_distance, std::size_t cap, std::uint32_t self) const
+{
+  if (entries_.empty() || !isFinite(q) || !(max_distance >= 0.0) || cap == 0)
+    return 0;
+  const double r2 = max_distance * max_distance;
+  // The cubes that meet the box around the ball, the query's own first (in dense data it holds
+  // the whole count).
+  const std::int64_t c[3] = {cubeOf(q.x, 0), cubeOf(q.y, 1), cubeOf(q.z, 2)};
+  const std::int64_t a[3] = {cubeOf(q.x - max_distance, 0), cubeOf(q.y - max_distance, 1), cubeOf(q.z - max_distance, 2)};
+  const std::int64_t b[3] = {cubeOf(q.x + max_distance, 0), cubeOf(q.y + max_distance, 1), cubeOf(q.z + max_distance, 2)};
+  std::size_t count = 0;
+  const auto visit = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const std::size_t cube = static_cast<std::size_t>((x * dims_[1] + y) * dims_[2] + z);
+    for (std::uint32_t e = offsets_[cube]; e < offsets_[cube + 1] && count < cap; ++e)
+      if (entries_[e] != self && squaredNorm(points_[entries_[e]] - q) <= r2)
+        ++count;
+  };
+  visit(c[0], c[1], c[2]);
+  for (std::int64_t x = a[0]; x <= b[0] && count < cap; ++x)
+    for (std::int64_t y = a[1]; y <= b[1] && count < cap; ++y)
+      for (std::int64_t z = a[2]; z <= b[2] && count < cap; ++z)
+        if (x != c[0] || y != c[1] || z != c[2])
+          visit(x, y, z);
+  return count;
+}
+
 } // namespace detail
 } // namespace pcl_simplex

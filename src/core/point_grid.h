@@ -24,6 +24,9 @@ public:
   /** \brief The index (in points) of the point nearest to q within max_distance, the smallest index
     *  among equally near ones; kInvalidIndex when none lies within max_distance. */
   std::uint32_t nearest(const Vec3& q, double max_distance) const;
+  /** \brief How many points other than points[self] lie within max_distance of q, counted up to
+    *  cap (the count stops there). */
+  std::size_t countWithin(const Vec3& q, double max_distance, std::size_t cap, std::uint32_t self) const;
   double cell() const { return cell_; }
 
 private:

@@ -62,3 +62,33 @@ TEST(PointGrid, FindsTheNearestPointWithinTheRadiusForAnyCubeSize)
   const detail::PointGrid empty(pts, {}, spacing, 100);
   EXPECT_EQ(empty.nearest(Vec3{0, 0, 0}, 10.0), kInvalidIndex);
 }
+
+TEST(PointGrid, CountsThePointsWithinTheRadiusUpToTheCap)
+{
+  // Points on a sphere with duplicates; every point counts its neighbours (itself left out) for
+  // cubes narrower and wider than the radius, against a brute-force count.
+  std::mt19937 rng(12);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 2000; ++i)
+    pts.push_back(normalized(Vec3{g(rng), g(rng), g(rng)}));
+  for (int i = 0; i < 30; ++i)
+    pts.push_back(pts[static_cast<std::size_t>(i) * 11]);
+  std::vector<std::uint32_t> all(pts.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i)
+    all[i] = i;
+  for (double cell : {0.02, 0.1, 0.5}) {
+    const detail::PointGrid grid(pts, all, cell, 16 * pts.size());
+    for (double r : {0.0, 0.05, 0.12}) {
+      for (std::size_t cap : {std::size_t(1), std::size_t(8), std::size_t(100000)}) {
+        for (std::uint32_t i = 0; i < pts.size(); i += 7) {
+          std::size_t expected = 0;
+          for (std::uint32_t j = 0; j < pts.size(); ++j)
+            expected += j != i && squaredNorm(pts[j] - pts[i]) <= r * r;
+          ASSERT_EQ(grid.countWithin(pts[i], r, cap, i), std::min(expected, cap))
+              << "cell " << cell << ", radius " << r << ", cap " << cap << ", point " << i;
+        }
+      }
+    }
+  }
+}

@@ -5,7 +5,8 @@
  * A point sampled on a surface has its k nearest neighbours within a few spacings; an outlier
  * scattered through the volume around the object (a spurious return, a reflection) has them far
  * away. A point is isolated when the distance to its k-th nearest neighbour exceeds factor x the
- * median of that distance over all points. On surface samples this flags almost nothing (the
+ * median of that distance over all points (over 100,000 of them spread through larger clouds):
+ * fewer than k other points lie within that limit, which a grid of cubes as wide counts. On surface samples this flags almost nothing (the
  * k-th neighbour distance varies by a factor of ~2 across a scan); uniform outliers in a box
  * around the data sit at tens of spacings from each other and are flagged up to about 10 % of
  * the points (beyond, their own density approaches the surface's).
