@@ -255,12 +255,11 @@ BorderPointQuery::nearestBatch(const Vec3* queries, std::size_t n, std::size_t k
     throw InvalidInputError("border points: k = " + std::to_string(k) + " nearest points asked, at most 64");
   if (n == 0)
     return;
-  if (points_.empty() || k == 0 || !(max_distance >= 0.0) || !std::isfinite(max_distance)) {
-    std::fill(counts, counts + n, 0u);
-    if (points_.empty() || k == 0 || !(max_distance >= 0.0))
-      return;
+  std::fill(counts, counts + n, 0u);
+  if (points_.empty() || k == 0 || !(max_distance >= 0.0))
+    return;
+  if (!std::isfinite(max_distance))
     max_distance = std::numeric_limits<double>::max(); // unbounded: every cube
-  }
   prepare(queries, n, max_distance);
   const long count = static_cast<long>(n);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threadCount(threads))
