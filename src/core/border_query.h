@@ -17,8 +17,8 @@ namespace detail {
   *
   * The end contours are the only users of the border, and they lie near a few holes: testing every
   * point (32 nearest neighbours each) cost more than the contours' whole fit on dense data. Here
-  * the points are binned in a grid of cubes whose side is the first query's radius; a query tests
-  * the untested cubes within its radius, then answers from their border points. The answers are
+  * the points are binned in a grid of cubes (PointGrid) half as wide as the first query's radius;
+  * a query tests the untested cubes within its radius, then answers from their border points. The answers are
   * those of an index over all border points. The k nearest neighbours of the test come from the
   * data's own index (any ClosestPointQuery with maxNeighbors() > k; an R-tree otherwise).
   *

@@ -119,24 +119,20 @@ PointGrid::countWithin(const Vec3& q, double max_distance, std::size_t cap, std:
   if (entries_.empty() || !isFinite(q) || !(max_distance >= 0.0) || cap == 0)
     return 0;
   const double r2 = max_distance * max_distance;
-  // The cubes that meet the box around the ball, the query's own first (in dense data it holds
-  // the whole count).
-  const std::int64_t c[3] = {cubeOf(q.x, 0), cubeOf(q.y, 1), cubeOf(q.z, 2)};
-  const std::int64_t a[3] = {cubeOf(q.x - max_distance, 0), cubeOf(q.y - max_distance, 1), cubeOf(q.z - max_distance, 2)};
-  const std::int64_t b[3] = {cubeOf(q.x + max_distance, 0), cubeOf(q.y + max_distance, 1), cubeOf(q.z + max_distance, 2)};
   std::size_t count = 0;
-  const auto visit = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-    const std::size_t cube = static_cast<std::size_t>((x * dims_[1] + y) * dims_[2] + z);
-    for (std::uint32_t e = offsets_[cube]; e < offsets_[cube + 1] && count < cap; ++e)
-      if (entries_[e] != self && squaredNorm(points_[entries_[e]] - q) <= r2)
+  const auto visit = [&](std::size_t, const std::uint32_t* begin, const std::uint32_t* end) {
+    for (const std::uint32_t* e = begin; e != end && count < cap; ++e)
+      if (*e != self && squaredNorm(points_[*e] - q) <= r2)
         ++count;
+    return count < cap;
   };
-  visit(c[0], c[1], c[2]);
-  for (std::int64_t x = a[0]; x <= b[0] && count < cap; ++x)
-    for (std::int64_t y = a[1]; y <= b[1] && count < cap; ++y)
-      for (std::int64_t z = a[2]; z <= b[2] && count < cap; ++z)
-        if (x != c[0] || y != c[1] || z != c[2])
-          visit(x, y, z);
+  // The query's own cube first: in dense data it holds the whole count.
+  const std::size_t own = static_cast<std::size_t>((cubeOf(q.x, 0) * dims_[1] + cubeOf(q.y, 1)) * dims_[2] + cubeOf(q.z, 2));
+  if (!visit(own, entries_.data() + offsets_[own], entries_.data() + offsets_[own + 1]))
+    return count;
+  forEachCubeNear(q, max_distance, [&](std::size_t cube, const std::uint32_t* begin, const std::uint32_t* end) {
+    return cube == own || visit(cube, begin, end);
+  });
   return count;
 }
 
