@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -31,8 +30,7 @@ constexpr double kCellShare = 0.5;
   * points of the tested cubes that hold any. */
 struct BorderPointQuery::Grid
 {
-  Grid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& all, double cell)
-    : cubes(points, all, cell, points.size()), tested(cubes.cubes(), 0)
+  Grid(const std::vector<Vec3>& points, double cell) : cubes(points, cell, points.size()), tested(cubes.cubes(), 0)
   {
   }
   PointGrid cubes;
@@ -70,11 +68,8 @@ void
 BorderPointQuery::prepare(const Vec3* queries, std::size_t n, double max_distance) const
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!grid_) {
-    std::vector<std::uint32_t> all(points_.size());
-    std::iota(all.begin(), all.end(), 0u);
-    grid_ = std::make_unique<Grid>(points_, all, kCellShare * max_distance);
-  }
+  if (!grid_)
+    grid_ = std::make_unique<Grid>(points_, kCellShare * max_distance);
   Grid& g = *grid_;
   // The untested cubes near the queries, then their points' tests (in parallel).
   std::vector<std::size_t> cubes, sizes;

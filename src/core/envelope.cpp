@@ -328,10 +328,7 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
   // when a point lies within r voxels of its centre. The transform over the occupied voxels gives
   // the band where that can hold (within r + 0.87 voxels); there the points are searched.
   const std::vector<float> to_data = detail::squaredDistanceTransform(grid, occupied, params.threads);
-  std::vector<std::uint32_t> all(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    all[i] = static_cast<std::uint32_t>(i);
-  const detail::PointGrid point_grid(points, all, h, grid.size());
+  const detail::PointGrid point_grid(points, h, grid.size());
   std::vector<float> to_points(grid.size(), -1.0f); // in voxels; -1: not searched yet
   double searched = 0.0;                            // radius up to which to_points is known
   const auto searchBand = [&](double r) {
@@ -353,9 +350,9 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
     searched = r;
   };
   std::vector<std::uint8_t> shell(grid.size()), outside;
-  double radius = 0.0;
+  double previous = 0.0; // the last radius tried
   for (std::size_t step = 0;; ++step) {
-    const double r = step < kFirstRadii.size() ? kFirstRadii[step] : std::max(radius + 1.0, std::round(1.5 * radius));
+    const double r = step < kFirstRadii.size() ? kFirstRadii[step] : std::max(previous + 1.0, std::round(1.5 * previous));
     if (r > r_limit)
       break;
     if (r <= kFirstRadii.back()) {
@@ -378,7 +375,7 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
         ++solid;
         interior += !shell[v];
       }
-    radius = r;
+    previous = r;
     if (solid > 0 && static_cast<double>(interior) >= params.min_interior * static_cast<double>(solid)) {
       env.closing_radius = r;
       break;
@@ -389,7 +386,6 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
                  " voxels (an open scan, a single view or a flat object)";
     return env;
   }
-  radius = env.closing_radius;
   // Signed distance to the boundary of the solid, eroded by radius - 1 voxels (dilated below one
   // voxel): the surface about a voxel outside the data. > 0 inside.
   std::vector<std::uint8_t> inside(grid.size());
@@ -397,7 +393,7 @@ buildEnvelope(const std::vector<Vec3>& points, double spacing, const EnvelopePar
     inside[v] = outside[v] ? 0 : 1;
   const std::vector<float> to_outside = detail::squaredDistanceTransform(grid, outside, params.threads);
   const std::vector<float> to_inside = detail::squaredDistanceTransform(grid, inside, params.threads);
-  const float erosion = static_cast<float>(radius - 1.0);
+  const float erosion = static_cast<float>(env.closing_radius - 1.0);
   std::vector<float> g(grid.size());
   for (std::size_t v = 0; v < grid.size(); ++v) {
     float s = inside[v] ? std::sqrt(to_outside[v]) - erosion : -std::sqrt(to_inside[v]) - erosion;

@@ -4,11 +4,9 @@
 
 #include "parallel.h"
 #include "point_grid.h"
-#include "point_rtree.h"
 #include "point_statistics.h"
 
 #include <algorithm>
-#include <numeric>
 #include <string>
 
 namespace pcl_simplex {
@@ -63,9 +61,7 @@ findIsolatedPoints(const std::vector<Vec3>& points, const ClosestPointQuery& ind
   const double limit = factor * *mid;
   // A point is isolated when fewer than k others lie within the limit: counted in a grid of cubes
   // as wide as the limit, where a point on the surface finds its k in its own cube or the next.
-  std::vector<std::uint32_t> all(points.size());
-  std::iota(all.begin(), all.end(), 0u);
-  const PointGrid grid(points, all, limit, points.size());
+  const PointGrid grid(points, limit, points.size());
   const long n = static_cast<long>(points.size());
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threadCount(threads))
   for (long i = 0; i < n; ++i)

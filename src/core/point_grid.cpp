@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace pcl_simplex {
 namespace detail {
@@ -50,6 +51,23 @@ PointGrid::PointGrid(const std::vector<Vec3>& points, const std::vector<std::uin
   std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
   for (std::size_t k = 0; k < indices.size(); ++k)
     entries_[fill[cube_of[k]]++] = indices[k];
+}
+
+namespace {
+
+std::vector<std::uint32_t>
+allIndices(std::size_t n)
+{
+  std::vector<std::uint32_t> all(n);
+  std::iota(all.begin(), all.end(), 0u);
+  return all;
+}
+
+} // namespace
+
+PointGrid::PointGrid(const std::vector<Vec3>& points, double cell, std::size_t max_cubes)
+  : PointGrid(points, allIndices(points.size()), cell, max_cubes)
+{
 }
 
 std::int64_t

@@ -21,6 +21,8 @@ public:
     * The points must outlive the grid; they are not copied. */
   PointGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& indices, double cell,
             std::size_t max_cubes);
+  /** \brief Over all of points. */
+  PointGrid(const std::vector<Vec3>& points, double cell, std::size_t max_cubes);
   /** \brief The index (in points) of the point nearest to q within max_distance, the smallest index
     *  among equally near ones; kInvalidIndex when none lies within max_distance. */
   std::uint32_t nearest(const Vec3& q, double max_distance) const;
