@@ -1,5 +1,7 @@
 #include <pcl_simplex/core/triangle_mesh.h>
 
+#include "union_find.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,31 +14,7 @@ namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-class UnionFind
-{
-public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-
-  std::uint32_t find(std::uint32_t x)
-  {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-
-  void unite(std::uint32_t a, std::uint32_t b)
-  {
-    a = find(a);
-    b = find(b);
-    if (a != b)
-      parent_[std::max(a, b)] = std::min(a, b);
-  }
-
-private:
-  std::vector<std::uint32_t> parent_;
-};
+using detail::UnionFind;
 
 /** Half-edge view of the non-degenerate faces: half-edge h = 3 f + k runs from corner k of face f
   * to corner k + 1. */

@@ -1,23 +1,12 @@
 #include <pcl_simplex/core/validation.h>
 
+#include "union_find.h"
+
 #include <numeric>
 #include <sstream>
 
 namespace pcl_simplex {
 
-namespace {
-
-std::uint32_t
-findRoot(std::vector<std::uint32_t>& parent, std::uint32_t x)
-{
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
-
-} // namespace
 
 TopologyStats
 computeTopology(const SimplexMesh& mesh)
@@ -28,19 +17,16 @@ computeTopology(const SimplexMesh& mesh)
   t.faces = mesh.numSurfaceFaces();
   t.boundaries = mesh.numBoundaryFaces();
   const auto& twin = mesh.rawTwin(); // the validator's own view: tolerates broken twins
-  std::vector<std::uint32_t> parent(mesh.vertexCapacity());
-  std::iota(parent.begin(), parent.end(), 0u);
+  detail::UnionFind sets(mesh.vertexCapacity());
   for (VertexId v : mesh.vertices())
     for (int i = 0; i < 3; ++i) {
       const std::uint32_t d = twin[3 * v.idx() + i];
-      if (d == kInvalidIndex || d / 3 >= parent.size())
+      if (d == kInvalidIndex || d / 3 >= mesh.vertexCapacity())
         continue;
-      const std::uint32_t a = findRoot(parent, v.idx()), b = findRoot(parent, d / 3);
-      if (a != b)
-        parent[a] = b;
+      sets.unite(v.idx(), d / 3);
     }
   for (VertexId v : mesh.vertices())
-    if (findRoot(parent, v.idx()) == v.idx())
+    if (sets.find(v.idx()) == v.idx())
       ++t.components;
   t.euler_characteristic = static_cast<long>(t.vertices) - static_cast<long>(t.edges) + static_cast<long>(t.faces);
   // sum_c (2 - 2 g_c - b_c) = 2C - 2g - b
