@@ -25,6 +25,7 @@ add_executable(test_core
   core/test_bvh.cpp
   core/test_self_intersection.cpp
   core/test_image_force.cpp
+  core/test_parts_model.cpp
 )
 target_link_libraries(test_core PRIVATE pcl_simplex_core GTest::gtest_main)
 # The internal headers of src/ too: some tests check the core's private parts.

@@ -3,6 +3,8 @@
 // The strict whole-word number parsing of the range-data readers (src/io), shared with them.
 #include "number_parsing.h"
 
+#include <cctype>
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -469,6 +471,50 @@ OptionTable::help(const std::string& program) const
   for (const std::string& n : notes_)
     out += "  " + n + "\n";
   return out;
+}
+
+bool
+parseRealList(const std::string& option, const std::string& word, std::size_t count, std::vector<double>& values,
+              std::string& error)
+{
+  const std::vector<std::string> items = splitCommas(word);
+  values.clear();
+  if (items.size() != count) {
+    error = option + " " + word + ": expected " + std::to_string(count) + " comma-separated numbers";
+    return false;
+  }
+  for (const std::string& item : items) {
+    double v = 0;
+    long long unused = 0;
+    if (!parseNumber(option, item, false, false, Range(), v, unused, error))
+      return false;
+    values.push_back(v);
+  }
+  return true;
+}
+
+bool
+parseIndexList(const std::string& what, const std::string& text, std::vector<long long>& values, std::string& error)
+{
+  values.clear();
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i])))
+      ++i;
+    const std::size_t start = i;
+    while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i])))
+      ++i;
+    if (start == i)
+      break;
+    const std::string word = text.substr(start, i - start);
+    std::int64_t v = 0;
+    if (!io::detail::parseInteger(word, v) || v < 0) {
+      error = what + ": '" + word + "' is not a point index (a non-negative integer)";
+      return false;
+    }
+    values.push_back(static_cast<long long>(v));
+  }
+  return true;
 }
 
 } // namespace tools

@@ -157,5 +157,15 @@ private:
   std::size_t max_positionals_ = 0;
 };
 
+/** \brief count comma-separated finite reals of option's word, strictly parsed; false with error
+ *  naming the option and word. For lists a tool parses itself (a -part box given several times). */
+bool parseRealList(const std::string& option, const std::string& word, std::size_t count, std::vector<double>& values,
+                   std::string& error);
+
+/** \brief The whitespace-separated non-negative integers of text (an index list file's contents);
+ *  false with error naming what (e.g. the file) and the first bad word. */
+bool parseIndexList(const std::string& what, const std::string& text, std::vector<long long>& values,
+                    std::string& error);
+
 } // namespace tools
 } // namespace pcl_simplex

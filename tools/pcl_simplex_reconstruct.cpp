@@ -22,10 +22,13 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 using namespace pcl::console;
 using pcl_simplex::tools::OptionTable;
@@ -48,6 +51,11 @@ struct Settings
   bool polygons = false;
   bool quiet = false;
   bool allow_intersections = false;
+  std::vector<std::string> part_boxes;   ///< -part, as given
+  std::vector<std::string> part_files;   ///< -part_indices
+  std::string parts_output;
+  std::vector<std::array<double, 6>> boxes;           ///< parsed -part boxes
+  std::vector<std::vector<long long>> file_indices;   ///< read -part_indices files
 };
 
 /** The one place where the options are bound to their fields: help, parsing and ranges. The ranges
@@ -123,6 +131,16 @@ makeOptions(Settings& s)
           "closed triangle mesh to start from instead of a sphere (T triangles give a\n"
           "simplex mesh of T vertices: at most -max_vertices)")
     .defaultText("sphere")
+    .texts("-part", s.part_boxes, "xmin,ymin,zmin,xmax,ymax,zmax",
+           "a model from parts (paper 4.4): the points in this box are one part (a point in\n"
+           "several boxes goes to the first); repeat for each part. Each part is fitted from a\n"
+           "sphere, the parts are connected where they face each other and the joined mesh is\n"
+           "refitted to all the points. The points in no part form one more part")
+    .texts("-part_indices", s.part_files, "file.txt",
+           "a part as a list of point indices (0-based, whitespace-separated); repeatable,\n"
+           "with or without -part")
+    .text("-parts_output", s.parts_output, "parts.{ply,vtk,obj}",
+          "also write the fitted parts before they are joined")
     .flag("-polygons", s.polygons,
           "write the simplex faces as polygons instead of triangles; they are not planar:\n"
           "OBJ readers that triangulate (Open3D) may read 0 triangles from an .obj, use .ply")
@@ -137,6 +155,91 @@ makeOptions(Settings& s)
 }
 
 } // namespace
+
+/** Parse the -part boxes and read the -part_indices files into s; false (with a printed error). */
+bool
+parseParts(Settings& s)
+{
+  std::string error;
+  for (const std::string& word : s.part_boxes) {
+    std::vector<double> v;
+    if (!pcl_simplex::tools::parseRealList("-part", word, 6, v, error)) {
+      print_error("%s\n", error.c_str());
+      return false;
+    }
+    if (!(v[0] < v[3] && v[1] < v[4] && v[2] < v[5])) {
+      print_error("-part %s: expected xmin,ymin,zmin,xmax,ymax,zmax with each min below its max\n", word.c_str());
+      return false;
+    }
+    s.boxes.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
+  }
+  for (const std::string& path : s.part_files) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    if (!in || !(text << in.rdbuf())) {
+      print_error("-part_indices %s: cannot read the file\n", path.c_str());
+      return false;
+    }
+    std::vector<long long> indices;
+    if (!pcl_simplex::tools::parseIndexList("-part_indices " + path, text.str(), indices, error)) {
+      print_error("%s\n", error.c_str());
+      return false;
+    }
+    s.file_indices.push_back(std::move(indices));
+  }
+  if (s.sor > 0 && !s.file_indices.empty()) {
+    print_error("-part_indices number the input's points, -sor removes some of them: use one or the other\n");
+    return false;
+  }
+  if (!s.parts_output.empty() && s.boxes.empty() && s.file_indices.empty()) {
+    print_error("-parts_output needs parts (-part or -part_indices)\n");
+    return false;
+  }
+  return true;
+}
+
+/** The parts of cloud: each -part box's points (a point in several boxes goes to the first), each
+ *  -part_indices list, then the points in none of them when there are enough for a fit. False (with
+ *  a printed error) for an index outside the cloud. */
+bool
+partsOf(const Settings& s, const pcl::PointCloud<pcl::PointXYZ>& cloud, std::vector<pcl::Indices>& parts)
+{
+  parts.assign(s.boxes.size(), {});
+  std::vector<std::uint8_t> in_part(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    for (std::size_t b = 0; b < s.boxes.size(); ++b) {
+      const auto& x = s.boxes[b];
+      if (p.x >= x[0] && p.y >= x[1] && p.z >= x[2] && p.x <= x[3] && p.y <= x[4] && p.z <= x[5]) {
+        parts[b].push_back(static_cast<pcl::index_t>(i));
+        in_part[i] = 1;
+        break;
+      }
+    }
+  }
+  for (std::size_t f = 0; f < s.file_indices.size(); ++f) {
+    pcl::Indices part;
+    for (const long long k : s.file_indices[f]) {
+      if (k >= static_cast<long long>(cloud.size())) {
+        print_error("-part_indices %s: index %lld is beyond the %zu points\n", s.part_files[f].c_str(), k, cloud.size());
+        return false;
+      }
+      part.push_back(static_cast<pcl::index_t>(k));
+      in_part[static_cast<std::size_t>(k)] = 1;
+    }
+    parts.push_back(std::move(part));
+  }
+  pcl::Indices rest;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (!in_part[i])
+      rest.push_back(static_cast<pcl::index_t>(i));
+  if (rest.size() >= pcl_simplex::kMinFitPoints)
+    parts.push_back(std::move(rest));
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    print_info("  part %zu: %zu points%s\n", k + 1, parts[k].size(),
+               k >= s.boxes.size() + s.file_indices.size() ? " (in no box or list)" : "");
+  return true;
+}
 
 /** What main() has settled before the fit. */
 struct Run
@@ -232,6 +335,12 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   if (!s.init.empty())
     simplex.setInitialMesh(initial_mesh);
   simplex.setInputCloud(cloud);
+  if (!s.boxes.empty() || !s.file_indices.empty()) {
+    std::vector<pcl::Indices> parts;
+    if (!partsOf(s, *xyz, parts))
+      return kExitError;
+    simplex.setParts(std::move(parts));
+  }
 #ifdef PCL_SIMPLEX_HAVE_ORGANIZED
   // Organized input from a pinhole range camera: O(1) closest point by projection onto the image
   // (paper §3.3), with the kd-tree as fallback for far queries. Other organized clouds (e.g. the
@@ -286,6 +395,12 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
     return kExitFailed;
   }
   const double fit_ms = tt.toc();
+  if (!s.parts_output.empty()) {
+    pcl::PolygonMesh parts_mesh;
+    pcl_simplex::toPolygonMesh(simplex.getPartsResult().parts, s.polygons, parts_mesh);
+    if (!pcl_simplex::tools::saveMeshAtomically(s.parts_output, parts_mesh))
+      return kExitError;
+  }
   if (!pcl_simplex::tools::saveMeshAtomically(output, mesh))
     return kExitError;
   const auto& r = simplex.getResult();
@@ -313,7 +428,24 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
     crossing = static_cast<std::size_t>(std::count(flags.begin(), flags.end(), std::uint8_t(1)));
     print_info("  self-intersecting triangles: %zu (-untangle 0: not removed)\n", crossing);
   }
-  if (r.start == pcl_simplex::InitialShape::Envelope)
+  if (!simplex.getParts().empty()) {
+    const pcl_simplex::PartsResult& pr = simplex.getPartsResult();
+    for (std::size_t k = 0; k < pr.part_fits.size(); ++k)
+      print_info("  part %zu: %zu simplex vertices, %zu holes where its data ends, vertex-to-data distance mean %g\n",
+                 k + 1, pr.part_vertices[k], pr.part_fits[k].end_contours, pr.part_fits[k].mean_distance);
+    std::size_t joints = 0;
+    for (const auto& j : pr.junctions) {
+      joints += j.problem.empty();
+      print_info("  parts %u and %u meet at %zu points: %s\n", j.contact.a + 1, j.contact.b + 1, j.contact.points,
+                 j.problem.empty() ? ("connected (T4), a tube of " + std::to_string(j.vertices) + " vertices").c_str()
+                                   : ("not connected: " + j.problem).c_str());
+    }
+    print_info("  %zu of %zu parts' junctions connected (%zu cut zones found)\n", joints, pr.junctions.size(),
+               pr.cut_zones);
+    if (!s.parts_output.empty())
+      print_info("  parts before joining written to %s\n", s.parts_output.c_str());
+  }
+  else if (r.start == pcl_simplex::InitialShape::Envelope)
     print_info("  started from the envelope of the data: genus %ld, %zu components (voxel %g, closing radius %g)\n",
                r.envelope.genus, r.envelope.components, r.envelope.voxel, r.envelope.closing_radius);
   else if (r.start == pcl_simplex::InitialShape::Sheet)
@@ -381,6 +513,18 @@ main(int argc, char** argv)
     print_error("%s\n", error.c_str());
     return kExitError;
   }
+  if (!s.parts_output.empty()) {
+    const std::string parts_ext = pcl_simplex::tools::extension(s.parts_output);
+    if (parts_ext != ".ply" && parts_ext != ".vtk" && parts_ext != ".obj") {
+      print_error("-parts_output must be .ply, .vtk or .obj, got '%s'\n", s.parts_output.c_str());
+      return kExitError;
+    }
+    if (s.parts_output == output ||
+        !pcl_simplex::tools::checkOutputFile(s.parts_output, {input, s.init}, error)) {
+      print_error("%s\n", s.parts_output == output ? "-parts_output is the output file" : error.c_str());
+      return kExitError;
+    }
+  }
   pcl_simplex::ReconstructionParams& p = s.params;
   if (s.start != "envelope" && s.start != "sphere" && s.start != "sheet") {
     print_error("-start %s: expected envelope, sphere or sheet\n", s.start.c_str());
@@ -397,6 +541,8 @@ main(int argc, char** argv)
     print_error("Invalid parameter: %s\n", e.what());
     return kExitError;
   }
+  if (!parseParts(s))
+    return kExitError;
   if (s.polygons && out_ext == ".obj")
     print_warn("-polygons: the simplex faces are not planar; OBJ readers that triangulate them (Open3D) may read "
                "0 triangles from %s (.ply keeps them)\n", output.c_str());
@@ -460,3 +606,4 @@ main(int argc, char** argv)
   }
   return fitAndSave<pcl::PointXYZ>(run, xyz, xyz);
 }
+

@@ -26,6 +26,7 @@
  */
 #pragma once
 
+#include <pcl_simplex/core/parts_model.h>
 #include <pcl_simplex/core/reconstruction.h>
 #include <pcl_simplex/core/simplex_mesh.h>
 
@@ -158,6 +159,19 @@ public:
   inline void setInitialMesh(const pcl_simplex::SimplexMesh& mesh) { initial_ = std::make_shared<pcl_simplex::SimplexMesh>(mesh); }
   /** \brief Back to the default enclosing sphere. */
   inline void clearInitialMesh() { initial_.reset(); }
+  /** \brief Build the model from parts (Delingette 1994, §4.4; core/parts_model.h): each part, a list
+    *  of indices into the input cloud, is fitted on its own, the parts are connected where they face
+    *  each other and the joined mesh is refitted to all the (indexed) input points. The parameters
+    *  set on this object drive every fit; the parts start from spheres, an initial mesh, a search
+    *  method or a closest-point query is not used (each fit indexes its points with FLANN). Indices
+    *  of non-finite points are skipped; an index outside the cloud fails the reconstruction. */
+  inline void setParts(std::vector<pcl::Indices> parts) { parts_ = std::move(parts); }
+  inline const std::vector<pcl::Indices>& getParts() const { return parts_; }
+  /** \brief Back to one fit of the whole cloud. */
+  inline void clearParts() { parts_.clear(); }
+  /** \brief With parts: the fitted parts before joining, their fits and the junctions of the last
+    *  reconstruction (its whole fit, the model, is getResult()). */
+  inline const pcl_simplex::PartsResult& getPartsResult() const { return parts_result_; }
   /** \brief Use this closest-point query instead of a search tree, e.g. the O(1) projection of an
     *  organized range image (pcl_simplex::io::makeCylindricalClosestPoint / makePinholeClosestPoint).
     *  It must index the same finite input points; nullptr restores the default. */
@@ -198,6 +212,8 @@ protected:
   /** \brief Fits the mesh to the finite points among indices_; on failure prints PCL_ERROR and
     *  returns false. */
   bool fit();
+  /** \brief fit() with parts: the finite points, inputs with the progress set. */
+  bool fitParts(const std::vector<pcl_simplex::Vec3>& points, pcl_simplex::ReconstructionInputs inputs);
   /** \brief The fit (called by the base's reconstruct() between initCompute and deinitCompute);
     *  an empty output when it fails. */
   void performReconstruction(pcl::PolygonMesh& output) override;
@@ -215,6 +231,8 @@ private:
   ProgressCallback progress_;
   pcl_simplex::ProgressCallback progress_info_;
   pcl_simplex::ReconstructionResult result_;
+  std::vector<pcl::Indices> parts_;
+  pcl_simplex::PartsResult parts_result_;
   /** Finite input points the last fit used (indices into input_). */
   pcl::IndicesPtr finite_;
 };

@@ -20,6 +20,7 @@ add_library(pcl_simplex_core
   point_grid.cpp
   plane_start.cpp
   end_contours.cpp
+  parts_model.cpp
   voxel_grid.cpp
   rtree_closest_point.cpp
   missing_data.cpp

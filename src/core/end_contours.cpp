@@ -7,11 +7,8 @@
 
 namespace pcl_simplex {
 
-namespace {
-
-/** The connected zones (faces sharing edges), as lists of face ids. */
 std::vector<std::vector<FaceId>>
-zonesOf(const SimplexMesh& mesh, const std::vector<std::uint8_t>& zone)
+faceZones(const SimplexMesh& mesh, const std::vector<std::uint8_t>& zone)
 {
   std::vector<std::uint8_t> seen(mesh.faceCapacity(), 0);
   std::vector<std::vector<FaceId>> out;
@@ -33,6 +30,8 @@ zonesOf(const SimplexMesh& mesh, const std::vector<std::uint8_t>& zone)
   }
   return out;
 }
+
+namespace {
 
 /** Merge the zone's faces by removing the edges between them; returns the zone's remaining faces. */
 std::vector<FaceId>
@@ -230,7 +229,7 @@ openZones(SimplexMesh& mesh, const std::vector<std::uint8_t>& zone)
   // a cut needs 3 contour vertices) and holding a few stray points at most.
   constexpr std::size_t kMinIsland = 4;
   ZoneOpening report;
-  const std::vector<std::vector<FaceId>> zones = zonesOf(mesh, zone);
+  const std::vector<std::vector<FaceId>> zones = faceZones(mesh, zone);
   report.zones = zones.size();
   for (std::vector<FaceId> z : zones) {
     // Faces an earlier zone removed are no longer this zone's.

@@ -548,3 +548,44 @@ TEST(SimplexMeshReconstruction, ReconstructsThroughPclsBaseInterface)
   EXPECT_TRUE(mesh.polygons.empty());
   EXPECT_TRUE(mesh.cloud.data.empty());
 }
+
+TEST(SimplexMeshReconstruction, ModelFromPartsJoinsTheHalvesOfASphere)
+{
+  // Two hemispheres as parts (indices into the cloud, a NaN point among them skipped): each is
+  // fitted apart, they meet at the equator, are connected and refitted into one closed sphere.
+  const float R = 0.3f;
+  auto cloud = sphereCloud<pcl::PointXYZ>(6000, R, 0.f, 7);
+  pcl::PointXYZ nan_point;
+  nan_point.x = nan_point.y = nan_point.z = std::numeric_limits<float>::quiet_NaN();
+  cloud->push_back(nan_point);
+  std::vector<pcl::Indices> parts(2);
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    parts[std::isfinite((*cloud)[i].z) && (*cloud)[i].z < 0.f ? 0 : 1].push_back(static_cast<pcl::index_t>(i));
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  s.setInitialVertices(180);
+  s.setMaxVertices(1600);
+  s.setInputCloud(cloud);
+  s.setParts(parts);
+  pcl::PolygonMesh mesh;
+  s.reconstruct(mesh);
+  ASSERT_FALSE(mesh.polygons.empty());
+  const pcl_simplex::PartsResult& pr = s.getPartsResult();
+  ASSERT_EQ(pr.junctions.size(), 1u);
+  EXPECT_EQ(pr.junctions[0].problem, "");
+  EXPECT_EQ(pr.part_vertices.size(), 2u);
+  for (const auto& p : verticesOf(mesh))
+    EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), R, 0.03 * R);
+  const pcl_simplex::TriangleMesh t = pcl_simplex::toTriangleMesh(mesh);
+  const auto topo = pcl_simplex::checkTriangleMesh(t);
+  EXPECT_TRUE(topo.isClosedManifold());
+  EXPECT_EQ(topo.components, 1u);
+  EXPECT_EQ(topo.genus, 0);
+
+  // An index outside the cloud: an empty mesh and no result, not a crash.
+  parts[0].push_back(static_cast<pcl::index_t>(cloud->size()));
+  s.setParts(parts);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+  s.clearParts();
+  EXPECT_TRUE(s.getParts().empty());
+}

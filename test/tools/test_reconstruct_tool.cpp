@@ -303,3 +303,30 @@ TEST_F(ReconstructTool, ColourOfTheInputIsCarriedToTheOutputVertices)
   EXPECT_GT(red, 100);
   EXPECT_GT(blue, 100);
 }
+
+TEST_F(ReconstructTool, ModelFromPartsOptions)
+{
+  const std::string sample = quote(kSample), out = quote(path("parts.ply"));
+  // Bad parts: the wrong count of numbers, a min above its max, an unreadable or malformed index
+  // list, an index beyond the cloud, -parts_output without parts. Exit 1, nothing written.
+  EXPECT_CONTAINS(run(sample + " " + out + " -part 1,2,3").log, "expected 6 comma-separated numbers");
+  EXPECT_CONTAINS(run(sample + " " + out + " -part 0,0,0,1,-1,1").log, "each min below its max");
+  EXPECT_EQ(run(sample + " " + out + " -part_indices " + quote(path("none.txt"))).code, 1);
+  std::ofstream(path("bad.txt")) << "1 2 x3\n";
+  EXPECT_CONTAINS(run(sample + " " + out + " -part_indices " + quote(path("bad.txt"))).log, "'x3' is not a point index");
+  std::ofstream(path("beyond.txt")) << "0 1 2 99999999\n";
+  const ToolRun beyond = run(sample + " " + out + " -part_indices " + quote(path("beyond.txt")) + kQuick);
+  EXPECT_EQ(beyond.code, 1);
+  EXPECT_CONTAINS(beyond.log, "index 99999999 is beyond the 36228 points");
+  EXPECT_CONTAINS(run(sample + " " + out + " -parts_output " + quote(path("p.ply"))).log, "needs parts");
+  EXPECT_TRUE(leftovers({"bad.txt", "beyond.txt"}).empty());
+  // The bunny's top and the rest (below y = 0.11): two parts that meet around the body, one joint.
+  const ToolRun r = run(sample + " " + out + " -part -1,0.11,-1,1,1,1 -parts_output " + quote(path("apart.ply")) +
+                        " -max_vertices 3000 -threads 1 -quiet");
+  ASSERT_EQ(r.code, 0) << r.log;
+  EXPECT_CONTAINS(r.log, "(in no box or list)");
+  EXPECT_CONTAINS(r.log, "parts 1 and 2 meet at");
+  EXPECT_CONTAINS(r.log, "1 of 1 parts' junctions connected");
+  EXPECT_EQ(readAll(path("apart.ply")).substr(0, 4), "ply\n");
+  EXPECT_EQ(readAll(path("parts.ply")).substr(0, 4), "ply\n");
+}

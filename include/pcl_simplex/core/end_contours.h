@@ -33,6 +33,10 @@ struct ZoneOpening
   std::size_t kept_closed = 0;    ///< zones left closed (see the file documentation)
 };
 
+/** \brief The connected zones (surface faces sharing edges) of the flagged faces (flags per face
+  *  slot; boundary and dead faces ignored), each as a list of face ids. */
+std::vector<std::vector<FaceId>> faceZones(const SimplexMesh& mesh, const std::vector<std::uint8_t>& zone);
+
 /** \brief Open the zones (flags per face slot, 1 = zone face; boundary and dead faces ignored).
   *  Vertices and faces outside the zones keep their ids and properties. */
 ZoneOpening openZones(SimplexMesh& mesh, const std::vector<std::uint8_t>& zone);

@@ -41,6 +41,7 @@ SimplexMeshReconstruction<PointInT>::fit()
   // Finite points among the user's indices (initCompute() has set indices_, to all points when
   // the user set none).
   finite_.reset(new pcl::Indices);
+  parts_result_ = {};
   pcl::Indices& finite = *finite_;
   std::vector<pcl_simplex::Vec3> points;
   const std::size_t n = indices_->size();
@@ -67,6 +68,14 @@ SimplexMeshReconstruction<PointInT>::fit()
     // every finite point), else FLANN's kd-tree (the index pcl::KdTreeFLANN wraps), queried in
     // batches, also for organized clouds.
     pcl_simplex::ReconstructionInputs inputs;
+    if (progress_info_)
+      inputs.progress = progress_info_;
+    else if (progress_)
+      inputs.progress = [this](const pcl_simplex::ProgressInfo& info) {
+        return info.stage == 0 || progress_(info.iteration, info.stage, info.residual); // iterations only
+      };
+    if (!parts_.empty())
+      return fitParts(points, inputs);
     inputs.initial = initial_.get();
     inputs.viewpoint = {input_->sensor_origin_[0], input_->sensor_origin_[1], input_->sensor_origin_[2]};
     inputs.pinhole_view = pinhole_view_;
@@ -84,12 +93,6 @@ SimplexMeshReconstruction<PointInT>::fit()
     }
     else
       inputs.make_query = pcl_simplex::makeFlannClosestPoint;
-    if (progress_info_)
-      inputs.progress = progress_info_;
-    else if (progress_)
-      inputs.progress = [this](const pcl_simplex::ProgressInfo& info) {
-        return info.stage == 0 || progress_(info.iteration, info.stage, info.residual); // iterations only
-      };
     result_ = pcl_simplex::reconstructSurface(points, params_, inputs);
     if (result_.removed_outliers > 0)
       PCL_DEBUG("[pcl::%s::reconstruct] %zu isolated points ignored.\n", getClassName().c_str(),
@@ -99,6 +102,43 @@ SimplexMeshReconstruction<PointInT>::fit()
     result_ = {};
     return false;
   }
+  return true;
+}
+
+template <typename PointInT>
+bool
+SimplexMeshReconstruction<PointInT>::fitParts(const std::vector<pcl_simplex::Vec3>& points,
+                                              pcl_simplex::ReconstructionInputs inputs)
+{
+  // Input index -> index among the finite points the fit is given.
+  const pcl::Indices& finite = *finite_;
+  std::vector<std::uint32_t> slot(input_->size(), pcl_simplex::kInvalidIndex);
+  for (std::size_t k = 0; k < finite.size(); ++k)
+    slot[static_cast<std::size_t>(finite[k])] = static_cast<std::uint32_t>(k);
+  std::vector<pcl_simplex::Part> parts(parts_.size());
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    parts[i].name = std::to_string(i + 1);
+    for (const pcl::index_t j : parts_[i]) {
+      if (j < 0 || static_cast<std::size_t>(j) >= input_->size()) {
+        PCL_ERROR("[pcl::%s::reconstruct] Part %zu has the index %lld, outside the %zu input points.\n",
+                  getClassName().c_str(), i + 1, static_cast<long long>(j), input_->size());
+        result_ = {};
+        return false;
+      }
+      if (slot[static_cast<std::size_t>(j)] != pcl_simplex::kInvalidIndex)
+        parts[i].indices.push_back(slot[static_cast<std::size_t>(j)]);
+    }
+  }
+  if (initial_ || query_ || tree_)
+    PCL_WARN("[pcl::%s::reconstruct] A model from parts starts from spheres and indexes each part with FLANN: "
+             "the initial mesh, search method or closest-point query set is not used.\n", getClassName().c_str());
+  inputs.make_query = pcl_simplex::makeFlannClosestPoint;
+  pcl_simplex::PartsParams pp;
+  pp.part = params_;
+  pp.whole = params_;
+  parts_result_ = pcl_simplex::reconstructFromParts(points, parts, pp, inputs);
+  result_ = std::move(parts_result_.whole);
+  parts_result_.whole = {};
   return true;
 }
 
