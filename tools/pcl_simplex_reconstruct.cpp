@@ -606,4 +606,3 @@ main(int argc, char** argv)
   }
   return fitAndSave<pcl::PointXYZ>(run, xyz, xyz);
 }
-

@@ -1,3 +1,4 @@
+#include <pcl_simplex/core/adaptation.h>
 #include <pcl_simplex/core/builders.h>
 #include <pcl_simplex/core/end_contours.h>
 #include <pcl_simplex/core/errors.h>
@@ -101,6 +102,104 @@ nearestHole(const SimplexMesh& mesh, const std::vector<std::uint32_t>& part_of_v
   return best;
 }
 
+/** Connected component of each vertex slot (kInvalidIndex for dead slots); count: how many. */
+std::vector<std::uint32_t>
+componentLabels(const SimplexMesh& mesh, std::size_t* count)
+{
+  detail::UnionFind sets(mesh.vertexCapacity());
+  for (VertexId v : mesh.vertices())
+    for (VertexId w : mesh.neighbors(v))
+      sets.unite(v.idx(), w.idx());
+  std::vector<std::uint32_t> label(mesh.vertexCapacity(), kInvalidIndex), of_root(mesh.vertexCapacity(), kInvalidIndex);
+  std::uint32_t next = 0;
+  for (VertexId v : mesh.vertices()) {
+    const std::uint32_t r = sets.find(v.idx());
+    if (of_root[r] == kInvalidIndex)
+      of_root[r] = next++;
+    label[v.idx()] = of_root[r];
+  }
+  *count = next;
+  return label;
+}
+
+/** Mean length of the edges along hole h's cycle. */
+double
+meanCycleEdge(const SimplexMesh& mesh, FaceId h)
+{
+  const std::vector<VertexId> c = mesh.faceVertices(h);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    sum += norm(mesh.position(c[(i + 1) % c.size()]) - mesh.position(c[i]));
+  return sum / static_cast<double>(c.size());
+}
+
+/** Split the faces along the tubes (faces with a vertex whose tube_edge is set) while they are
+  * longer than kTubeFaceLength x their tube's rim edge: a tube joins two rims by one band of faces
+  * as long as the gap between them, which the last fit could not bend. New vertices join the tube. */
+void
+refineTubes(SimplexMesh& mesh, std::vector<double>& tube_edge)
+{
+  constexpr double kTubeFaceLength = 3.0; // a regular hexagon is 2 edges across
+  constexpr int kRounds = 16;            // each halves the long faces: gaps up to 2^16 rim edges
+  for (int round = 0; round < kRounds; ++round) {
+    std::vector<FaceId> long_faces;
+    for (FaceId f : mesh.faces()) {
+      if (mesh.isBoundary(f))
+        continue;
+      const std::vector<VertexId> vs = mesh.faceVertices(f);
+      double edge = 0.0;
+      for (VertexId v : vs)
+        if (v.idx() < tube_edge.size() && tube_edge[v.idx()] > 0.0)
+          edge = edge > 0.0 ? std::min(edge, tube_edge[v.idx()]) : tube_edge[v.idx()];
+      if (!(edge > 0.0))
+        continue;
+      double diameter = 0.0;
+      for (std::size_t a = 0; a < vs.size(); ++a)
+        for (std::size_t b = a + 1; b < vs.size(); ++b)
+          diameter = std::max(diameter, norm(mesh.position(vs[a]) - mesh.position(vs[b])));
+      if (diameter > kTubeFaceLength * edge)
+        long_faces.push_back(f);
+    }
+    if (long_faces.empty())
+      return;
+    for (FaceId f : long_faces) {
+      if (!mesh.isAlive(f) || mesh.isBoundary(f))
+        continue;
+      double edge = 0.0;
+      for (VertexId v : mesh.faceVertices(f))
+        if (v.idx() < tube_edge.size() && tube_edge[v.idx()] > 0.0)
+          edge = tube_edge[v.idx()];
+      const std::vector<VertexId> added = splitFace(mesh, f, true);
+      tube_edge.resize(mesh.vertexCapacity(), 0.0);
+      for (VertexId v : added)
+        tube_edge[v.idx()] = edge;
+    }
+  }
+}
+
+/** Move each tube vertex to the mean of its neighbours, kRelaxations times (Jacobi): the tube
+  * then runs smoothly from rim to rim, untwisted, whatever the interleaving of the two rims. */
+void
+relaxTubes(SimplexMesh& mesh, const std::vector<double>& tube_edge)
+{
+  constexpr int kRelaxations = 20;
+  std::vector<VertexId> tube;
+  for (VertexId v : mesh.vertices())
+    if (v.idx() < tube_edge.size() && tube_edge[v.idx()] > 0.0)
+      tube.push_back(v);
+  std::vector<Vec3> next(tube.size());
+  for (int it = 0; it < kRelaxations; ++it) {
+    for (std::size_t i = 0; i < tube.size(); ++i) {
+      Vec3 sum{0, 0, 0};
+      for (VertexId w : mesh.neighbors(tube[i]))
+        sum += mesh.position(w);
+      next[i] = sum / 3.0;
+    }
+    for (std::size_t i = 0; i < tube.size(); ++i)
+      mesh.setPosition(tube[i], next[i]);
+  }
+}
+
 } // namespace
 
 std::vector<PartContact>
@@ -125,6 +224,7 @@ partContacts(const std::vector<std::vector<Vec3>>& part_points, const std::vecto
         for (const Vec3& p : part_points[from])
           if (queries[to]->closest(p, r, near)) {
             sum += p;
+            c.cut.push_back(p);
             ++c.points;
           }
       if (c.points < std::max<std::size_t>(1, min_points))
@@ -146,6 +246,7 @@ PartsParams::validate() const
     throw InvalidInputError("contact points = " + std::to_string(contact_points) + ": expected at least 1");
   detail::requireInRange(cut_distance, 0.0, 1000.0, true, "cut distance");
   detail::requireInRange(zone_reach, 0.0, 100.0, true, "zone reach");
+  detail::requireInRange(trim_distance, 0.0, 1000.0, false, "trim distance");
   detail::requireInRange(parts_budget, 0.0, 1.0, true, "parts budget");
 }
 
@@ -215,30 +316,55 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
     }
   }
 
-  // 2. The cut zones of each part, and where the parts meet.
+  // 2. Where the parts meet, and the cut zones of each part: its faces with no point of its own
+  //    near them, and those near a cut (the closed fit's membrane over its open end caves in or
+  //    spikes at the rim; the tube is laid over data from both sides instead).
   result.joined = result.parts;
   SimplexMesh& joined = result.joined;
   std::vector<std::unique_ptr<ClosestPointQuery>> owned;
   std::vector<const ClosestPointQuery*> queries;
-  std::vector<CutZone> zones;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     owned.push_back(inputs.make_query ? inputs.make_query(part_points[i]) : makeRTreeClosestPoint(part_points[i]));
     queries.push_back(owned.back().get());
+  }
+  const std::vector<PartContact> contacts =
+    partContacts(part_points, queries, spacing, params.contact_distance, static_cast<std::size_t>(params.contact_points));
+  const auto partOfFace = [&](FaceId f) { return part_of_vertex[SimplexMesh::vertexOf(joined.faceDart(f)).idx()]; };
+  std::vector<CutZone> zones;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
     const double away_distance = params.cut_distance * spacing[i];
     if (!(away_distance > 0.0))
       continue;
-    std::vector<std::uint8_t> away = facesAwayFromData(joined, *queries.back(), away_distance,
+    std::vector<std::uint8_t> away = facesAwayFromData(joined, *queries[i], away_distance,
                                                        static_cast<std::size_t>(params.part.cleanup.min_region),
                                                        params.part.cleanup.void_ratio * away_distance);
-    for (FaceId f : joined.faces())
-      if (away[f.idx()] && part_of_vertex[SimplexMesh::vertexOf(joined.faceDart(f)).idx()] != i)
+    std::vector<Vec3> cut;
+    for (const PartContact& c : contacts)
+      if (c.a == i || c.b == i)
+        cut.insert(cut.end(), c.cut.begin(), c.cut.end());
+    const double trim = params.trim_distance * spacing[i];
+    const std::unique_ptr<ClosestPointQuery> near_cut =
+      cut.empty() || !(trim > 0.0) ? nullptr : makeRTreeClosestPoint(cut);
+    for (FaceId f : joined.faces()) {
+      if (joined.isBoundary(f) || partOfFace(f) != i) {
         away[f.idx()] = 0;
+        continue;
+      }
+      if (away[f.idx()] || !near_cut)
+        continue;
+      Vec3 c{0, 0, 0};
+      const std::vector<VertexId> vs = joined.faceVertices(f);
+      for (VertexId v : vs)
+        c += joined.position(v);
+      c = c / static_cast<double>(vs.size());
+      Vec3 near{0, 0, 0};
+      if (near_cut && near_cut->closest(c, trim, near))
+        away[f.idx()] = 1;
+    }
     for (std::vector<FaceId>& faces : faceZones(joined, away))
       zones.push_back(cutZone(joined, std::move(faces), static_cast<std::uint32_t>(i)));
   }
   result.cut_zones = zones.size();
-  const std::vector<PartContact> contacts =
-    partContacts(part_points, queries, spacing, params.contact_distance, static_cast<std::size_t>(params.contact_points));
 
   // 3. A spanning forest of the contacts, most points first; each joint's two zones opened, then
   //    connected (openZones() keeps the ids of everything outside the zones it opens).
@@ -267,8 +393,22 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
     for (std::size_t z : {za, zb})
       for (FaceId f : zones[z].faces)
         open[f.idx()] = 1;
+  // What the zones enclose goes with them: each part keeps its largest piece outside them (a
+  // zone around an island would cut it off as a piece of its own).
+  std::vector<std::uint8_t> outside(joined.faceCapacity(), 0);
+  for (FaceId f : joined.faces())
+    outside[f.idx()] = !open[f.idx()];
+  std::vector<std::size_t> largest(parts.size(), 0);
+  const std::vector<std::vector<FaceId>> pieces = faceZones(joined, outside);
+  for (const std::vector<FaceId>& piece : pieces)
+    largest[partOfFace(piece.front())] = std::max(largest[partOfFace(piece.front())], piece.size());
+  for (const std::vector<FaceId>& piece : pieces)
+    if (piece.size() < largest[partOfFace(piece.front())])
+      for (FaceId f : piece)
+        open[f.idx()] = 1;
   openZones(joined, open);
   part_of_vertex.resize(joined.vertexCapacity(), kInvalidIndex);
+  std::vector<double> tube_edge; // per vertex slot: the mean rim edge of its tube, 0 off the tubes
   std::size_t k = 0;
   for (Junction& j : result.junctions) {
     if (!j.problem.empty())
@@ -283,14 +423,35 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
     const ConnectMatch match = matchHoles(joined, ha, hb);
     j.problem = connectProblem(joined, ha, hb, match);
     if (j.problem.empty()) {
+      const double edge = 0.5 * (meanCycleEdge(joined, ha) + meanCycleEdge(joined, hb));
       connect(joined, ha, hb, match);
       j.vertices = match.merged.vertices.size();
+      tube_edge.resize(joined.vertexCapacity(), 0.0);
+      for (VertexId v : match.merged.vertices)
+        tube_edge[v.idx()] = edge;
     }
   }
+  refineTubes(joined, tube_edge);
+  relaxTubes(joined, tube_edge);
   // Holes of joints that failed are closed again: a part stays closed apart from its joints.
   for (FaceId h : joined.faces())
     if (joined.isBoundary(h))
       closeFace(joined, h);
+  // Pieces the openings cut off (far smaller than any part) are dropped.
+  const std::size_t smallest = *std::min_element(result.part_vertices.begin(), result.part_vertices.end());
+  std::size_t count = 0;
+  const std::vector<std::uint32_t> label = componentLabels(joined, &count);
+  std::vector<std::size_t> size(count, 0);
+  std::vector<FaceId> face_of(count);
+  for (VertexId v : joined.vertices()) {
+    ++size[label[v.idx()]];
+    face_of[label[v.idx()]] = joined.vertexFace(v, 0);
+  }
+  for (std::size_t c = 0; c < count; ++c)
+    if (10 * size[c] < smallest) {
+      removeComponent(joined, face_of[c]);
+      ++result.pieces_dropped;
+    }
 
   // 4. The whole, from the joined mesh.
   ReconstructionParams whole = params.whole;

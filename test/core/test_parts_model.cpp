@@ -156,8 +156,9 @@ TEST(PartsModel, JoinsThreeSlabsOfACapsuleIntoOneClosedMesh)
   // Near the cuts too: no vertex within 0.2 of a cut plane is off the surface by more than 0.05.
   for (VertexId v : mesh.vertices()) {
     const Vec3& p = mesh.position(v);
-    if (std::fabs(std::fabs(p.z) - 0.8) < 0.2)
+    if (std::fabs(std::fabs(p.z) - 0.8) < 0.2) {
       EXPECT_LT(capsuleDistance(p, r, h), 0.05) << "vertex " << v.idx();
+    }
   }
 }
 
