@@ -2,7 +2,7 @@
 """Rewrite the README's results sections from the benchmark outputs (nothing typed by hand).
 
 Inputs (run the scripts first): out/bench/bunny.md (bench_bunny.sh), bench/results/bunny_compare.md
-(bench_compare.sh), out/bench/adaptivity.md, figure2_cube.md, figure4.md (bench_adaptivity.sh),
+(bench_compare.sh), out/bench/adaptivity.md, figure2_cube.md, figure4.md (bench_adaptivity.sh), bench/results/figure3_hand.md (figure3_hand.sh),
 out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh), out/bench/itk.md (bench_itk.sh), out/bench/large.md (bench_large.sh),
 bench/results/suite.md and suite_<input>.png (bench_suite.sh).
 The section sits between the markers <!-- results:begin --> and <!-- results:end -->. A subsection
@@ -32,6 +32,13 @@ def table(path, keep_text=False):
 def compare_table():
     lines = open(os.path.join(root, "bench/results/bunny_compare.md")).read().splitlines()
     return "\n".join(line for line in lines if line.startswith("|"))
+
+
+def figure3_table():
+    lines = open(os.path.join(root, "bench/results/figure3_hand.md")).read().splitlines()
+    rows = [line for line in lines if line.startswith("|")]
+    joints = [line for line in lines if line.startswith("- ")]
+    return "\n".join(rows) + "\n\n" + "\n".join(joints)
 
 
 def suite_section():
@@ -122,6 +129,23 @@ On the bunny the border points of the merged scans also lie where one scan's cov
 surface of another (density steps, not openings), so "border -> boundary" is large there; its
 openings (under the base, as in its reference) lie 9 spacings from the border points on average.
 """),
+        ("Models from parts (`scripts/figure3_hand.sh`)", lambda: f"""
+The paper's Figure 3 (§4.4): a palm and five fingers of the shared hand, each finger's points
+chosen by a box (`-part`), the palm the points in no box. Each part is fitted apart from a sphere
+into a closed mesh; where two parts' points are neighbours (a contact), the zone of each mesh near
+the cut or without a point of its own part near it (the membrane across the cut) is opened, the two
+holes are connected (T4) into a tube, the tube is split to the rims' edge length and smoothed, and
+the joined mesh is refitted to all the points. All in one run, measured against `hand/hand.ply`
+(units of 1e-3 of its diagonal; seconds: wall time of the whole command):
+
+{figure3_table()}
+
+![Figure 3: the six parts fitted apart, then connected and refitted](bench/results/figure3_hand.png)
+
+The parts get half the vertex budget (`PartsParams::parts_budget`), the whole fit refines the rest
+where it is needed. At 40,000 vertices the refit is not reliable yet: the junctions on the back of
+the hand can come out with a few holes and a loose piece (the tool prints the holes it opened).
+"""),
         ("Single views (`scripts/single_view.sh`)", lambda: f"""
 PCL's single-frame clouds with the defaults: `milk.pcd` (unorganized, one side of a carton), a
 Kinect frame and a stereo frame of a table scene (organized, fitted by the pinhole projection), all
@@ -149,13 +173,18 @@ and an analytic torus (R = 1, a = 0.4) with a fine reference triangulation; `pcl
 
 {table("out/sweep/summary.md")}
 
-pcl_simplex is "not watertight" in every case only because it leaves out the faces where there is
-no data (under the bunny, the torus's hole that the initial sphere spans, missing scans); it is in
-one piece (except with 10 % outliers on the torus) and has no non-manifold edge. Isolated points
-are ignored (`-outliers 3`), so uniform outliers barely change its result, where Poisson degrades
-tenfold. On noisy inputs the external force averages more points (the noise ratio of
+Where pcl_simplex is not watertight it leaves out the faces where there is no data (under the
+bunny, missing scans, where outliers made the torus's envelope): the torus with noise comes out
+closed, genus 1 up to 0.5 % noise and genus 2 at 1 % (its envelope keeps a tunnel the noise
+opened). It has no non-manifold edge. Isolated points are ignored (`-outliers 3`), so uniform
+outliers barely change its result on the bunny, where Poisson degrades tenfold; on the torus they
+leave 2 to 4 pieces. On noisy inputs the external force averages more points (the noise ratio of
 `core/noise.h` picks 14–28 of them here instead of 4), which keeps pcl_simplex ahead at every noise
-level (at 1 % noise its Chamfer-L1 is 26 % below the next method on the bunny, 38 % on the torus).
+level (at 1 % noise its Chamfer-L1 is 27 % below the next method on the bunny, 50 % on the torus).
+The bunny without 3 of its 10 scans encloses no volume the envelope can close and is no single
+view; 36 % of its points lie behind others along its principal plane's normal (`layeredShare()`,
+`core/plane_start.h`: no height field), so it starts from a sphere, not a plane patch, and comes
+out in one piece, below Poisson's and GP3's Chamfer-L1.
 """),
         ("Throughput (`scripts/bench_throughput.sh`)", lambda: f"""
 One deformation iteration (geometry, internal and external forces, 100k data points on an

@@ -119,8 +119,8 @@ makeOptions(Settings& s)
              "OpenMP threads, 0 = one thread or all, chosen by timing the deformation steps")
     .text("-start", s.start, "envelope|sphere|sheet",
           "initial mesh: the envelope of the data (its genus; when the data encloses no volume,\n"
-          "a plane patch, or for a pinhole range image the sheet over the camera's directions\n"
-          "fitted along its rays), a sphere of -vertices vertices, or an open sheet draped over\n"
+          "for a single view the sheet over the camera's directions fitted along its rays, a\n"
+          "plane patch for a height field, a sphere for an open scan of a closed object), a sphere of -vertices vertices, or an open sheet draped over\n"
           "the points as the file's VIEWPOINT sees them (along the rays for a pinhole range image)")
     .integer("-envelope_resolution", p.approach.envelope.resolution, Range::closed(16, 1024), "N",
              "voxels along the diagonal of the envelope's grid (holes narrower than about\n"

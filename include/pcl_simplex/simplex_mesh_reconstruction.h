@@ -72,7 +72,8 @@ public:
   // defaults); getParameters() / setParameters() read and write all of them at once.
 
   /** \brief What the fit starts from without an initial mesh: the envelope of the data (its genus;
-    *  a plane patch when the data encloses no volume), a sphere, or a plane patch. */
+    *  when the data encloses no volume a sheet, a plane patch or a sphere, see
+    *  pcl_simplex::InitialShape), a sphere, or a plane patch. */
   inline void setInitialShape(pcl_simplex::InitialShape shape) { params_.approach.start = shape; }
   inline pcl_simplex::InitialShape getInitialShape() const { return params_.approach.start; }
   /** \brief Vertices of the initial geodesic sphere, rounded to 20 n^2 (default 500). */

@@ -319,4 +319,13 @@ sheetOverPoints(const std::vector<Vec3>& points, int vertices, const Vec3& viewp
   return sheet;
 }
 
+double
+layeredShare(const std::vector<Vec3>& points)
+{
+  const PrincipalExtent pe = principalExtent(points);
+  if (!(pe.extent[1] > 1e-9 * pe.extent[0]))
+    throw InvalidInputError("layered share: the points are collinear");
+  return occludedShare(points, pe.centre + (1000.0 * pe.extent[0]) * pe.axis[2]);
+}
+
 } // namespace pcl_simplex

@@ -146,6 +146,8 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
     // (a pinhole range image is one): it starts from the sheet over the viewpoint's directions and
     // is fitted along its rays. An open scan of a closed object (views merged around it, a hole
     // where none saw it) is no height field over one viewpoint: it starts from a plane patch.
+    // A plane patch suits a height field over the principal plane; an open scan of a closed object
+    // (its far side behind its near side along that plane's normal) starts from a sphere.
     if (!encloses) {
       if (inputs.pinhole_view || occludedShare(data.points, inputs.viewpoint) < kSingleViewOccludedShare) {
         SimplexMesh s = sheet();
@@ -154,7 +156,12 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
           return s;
         }
       }
-      return plane();
+      const double layered = layeredShare(data.points);
+      if (layered < kSingleViewOccludedShare)
+        return plane();
+      result.envelope.reason += "; " + std::to_string(static_cast<int>(std::lround(100.0 * layered))) +
+                                " % of the points lie behind others along their principal plane's normal (an "
+                                "open scan of a closed object, no height field)";
     }
   }
   result.start = InitialShape::Sphere;

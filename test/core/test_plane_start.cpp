@@ -135,3 +135,65 @@ TEST(PlaneStart, ASingleViewGetsASheetOverTheSensorsDirections)
   sheetOverPoints(pts, 500, pe.centre, &view);
   EXPECT_EQ(view, SheetView::Plane);
 }
+
+namespace {
+
+/** Points on the unit sphere with z below zmax (a closed object with a hole no scan saw), on a
+  * Fibonacci spiral over the whole sphere. */
+std::vector<Vec3>
+openSpherePoints(int n, double zmax)
+{
+  std::vector<Vec3> pts;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), a = golden * i;
+    if (z < zmax)
+      pts.push_back({r * std::cos(a), r * std::sin(a), z});
+  }
+  return pts;
+}
+
+} // namespace
+
+TEST(PlaneStart, LayeredShareTellsAHeightFieldFromAnOpenClosedObject)
+{
+  // A height field with a steep wall: two terraces 0.5 apart joined by a vertical wall, sampled as
+  // densely as the terraces. No point lies behind another along the normal but the wall's, each
+  // within a sample of the next: near 0.
+  std::vector<Vec3> terraces;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j)
+      terraces.push_back({0.05 * i, 0.05 * j, i < 30 ? 0.0 : 0.5});
+  for (int k = 1; k < 10; ++k)
+    for (int j = 0; j < 60; ++j)
+      terraces.push_back({0.05 * 29.5, 0.05 * j, 0.05 * k});
+  EXPECT_LT(layeredShare(terraces), 0.05);
+  // A sphere without its top third: its far side lies behind its near side along any axis, about
+  // half of the points (the hole leaves the lower cap unhidden, so a bit less).
+  const double share = layeredShare(openSpherePoints(20000, 1.0 / 3.0));
+  EXPECT_GT(share, 0.3);
+  EXPECT_LT(share, 0.55);
+  std::vector<Vec3> line;
+  for (int i = 0; i < 50; ++i)
+    line.push_back({0.1 * i, 0.2 * i, -0.3 * i});
+  EXPECT_THROW(layeredShare(line), InvalidInputError);
+}
+
+TEST(PlaneStart, AnOpenScanOfAClosedObjectStartsFromASphere)
+{
+  // The unit sphere without its top third, seen from its centre (no single view): the envelope
+  // cannot close a hole that wide, the points are no height field, so the fit starts from a sphere,
+  // not a plane patch, and lands on the sphere, open where the data is missing.
+  const std::vector<Vec3> pts = openSpherePoints(12000, 1.0 / 3.0);
+  ReconstructionParams p;
+  p.max_vertices = 3000;
+  const ReconstructionResult r = reconstructSurface(pts, p);
+  ASSERT_NE(r.start, InitialShape::Envelope) << "the envelope closed the hole: the case tests nothing";
+  EXPECT_EQ(r.start, InitialShape::Sphere);
+  EXPECT_VALID(r.mesh);
+  EXPECT_FALSE(r.mesh.isClosed());
+  double mean = 0.0;
+  for (VertexId v : r.mesh.vertices())
+    mean += std::abs(norm(r.mesh.position(v)) - 1.0);
+  EXPECT_LT(mean / r.mesh.numVertices(), 0.01);
+}

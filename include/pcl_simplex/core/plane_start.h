@@ -64,6 +64,14 @@ SimplexMesh sheetOverPoints(const std::vector<Vec3>& points, int vertices, const
   * \throw InvalidInputError when the points are empty or not finite */
 double occludedShare(const std::vector<Vec3>& points, const Vec3& viewpoint);
 
+/** \brief Share of the points hidden behind others seen along their smallest principal axis from
+  *  afar (occludedShare() from a viewpoint 1000 extents away on that axis: a view along parallel
+  *  rays). Near 0 for a height field over the principal plane, steep walls included (a wall's
+  *  points lie within a cell width of the next); near one half for a closed object, also one with
+  *  a hole where no scan saw it (its far side lies behind its near side).
+  * \throw InvalidInputError when the points are empty, not finite or collinear */
+double layeredShare(const std::vector<Vec3>& points);
+
 /** \brief Data that encloses no volume is taken for a single view from its viewpoint (fitted along
   *  the rays, ReconstructionResult::along_rays) when occludedShare() is below this: an open scan of
   *  a closed object (views merged around it, a hole where none saw it) hides its far side, about

@@ -83,8 +83,9 @@ struct DynamicsParams
 enum class InitialShape
 {
   Envelope, ///< the envelope of the data (envelope.h), with its genus; when the data encloses no
-            ///< volume, the sheet of a pinhole view (ReconstructionInputs::pinhole_view) or a plane
-            ///< patch
+            ///< volume, the sheet of a single view (ReconstructionInputs::pinhole_view, occludedShare()),
+            ///< a plane patch for a height field over the principal plane, else (an open scan of a
+            ///< closed object, layeredShare()) a sphere
   Sphere,   ///< a geodesic sphere enclosing the data (genus 0)
   Plane,    ///< a plane patch over the data (plane_start.h, planeOverPoints), open
   Sheet     ///< an open sheet draped over the data as the viewpoint sees it (sheetOverPoints), its
