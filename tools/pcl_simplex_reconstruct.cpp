@@ -89,7 +89,8 @@ makeOptions(Settings& s)
           "weight of the data-to-mesh attraction, 0 = the paper's force only")
     .integer("-neighbors", p.data.neighbors, Range::closed(0, 64), "K",
              "attract to the mean of the K nearest points, 1 = closest point,\n"
-             "0 = from the data's noise ratio: 4 on clean scans, up to 32")
+             "0 = from the data's noise ratio: 1 on one clean sample, 4 on clean\n"
+             "scans, up to 32")
     .real("-attraction_max_edge", p.dynamics.attraction_max_edge, Range::closed(0, 1e6), "E",
           "the data-to-mesh pull acts on levels whose mean edge is at most E x the\n"
           "median point spacing, 0 = every level")
@@ -149,8 +150,9 @@ makeOptions(Settings& s)
     .flag("-quiet", s.quiet, "no progress bar")
     .positionals(2, 2)
     .note("Exit codes: 0 written; 1 bad arguments, unreadable input or unwritable output (nothing written);\n"
-          "  2 the reconstruction failed (nothing written); 3 written, but self-intersections remain after\n"
-          "  the clean-up (-untangle; use -allow_intersections to accept them with exit 0).");
+          "  2 the reconstruction failed, or two parts that meet could not be connected (nothing written);\n"
+          "  3 written, but self-intersections remain after the clean-up (-untangle; use -allow_intersections\n"
+          "  to accept them with exit 0).");
   return t;
 }
 
@@ -401,6 +403,15 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
     if (!pcl_simplex::tools::saveMeshAtomically(s.parts_output, parts_mesh))
       return kExitError;
   }
+  // A model from parts whose parts meet but could not be joined is no model of the object.
+  if (!simplex.getParts().empty())
+    for (const auto& j : simplex.getPartsResult().junctions)
+      if (!j.problem.empty()) {
+        print_error("Parts %u and %u meet at %zu points but were not connected (%s): %s not written%s\n",
+                    j.contact.a + 1, j.contact.b + 1, j.contact.points, j.problem.c_str(), output.c_str(),
+                    s.parts_output.empty() ? "" : " (the parts apart are in -parts_output)");
+        return kExitFailed;
+      }
   if (!pcl_simplex::tools::saveMeshAtomically(output, mesh))
     return kExitError;
   const auto& r = simplex.getResult();

@@ -98,7 +98,13 @@ detail::estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQu
 int
 neighborsForNoise(double ratio)
 {
-  if (!std::isfinite(ratio) || ratio <= 0.25)
+  if (!std::isfinite(ratio) || ratio < 0.0)
+    return 4;
+  if (ratio <= 0.15)
+    return 1;
+  if (ratio < 0.2)
+    return static_cast<int>(std::lround(1.0 + 3.0 * (ratio - 0.15) / 0.05));
+  if (ratio <= 0.25)
     return 4;
   return static_cast<int>(std::lround(std::min(32.0, 4.0 + 40.0 * (ratio - 0.25))));
 }

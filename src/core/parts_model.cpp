@@ -224,7 +224,6 @@ partContacts(const std::vector<std::vector<Vec3>>& part_points, const std::vecto
         for (const Vec3& p : part_points[from])
           if (queries[to]->closest(p, r, near)) {
             sum += p;
-            c.cut.push_back(p);
             ++c.points;
           }
       if (c.points < std::max<std::size_t>(1, min_points))
@@ -246,7 +245,6 @@ PartsParams::validate() const
     throw InvalidInputError("contact points = " + std::to_string(contact_points) + ": expected at least 1");
   detail::requireInRange(cut_distance, 0.0, 1000.0, true, "cut distance");
   detail::requireInRange(zone_reach, 0.0, 100.0, true, "zone reach");
-  detail::requireInRange(trim_distance, 0.0, 1000.0, false, "trim distance");
   detail::requireInRange(parts_budget, 0.0, 1.0, true, "parts budget");
 }
 
@@ -317,8 +315,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
   }
 
   // 2. Where the parts meet, and the cut zones of each part: its faces with no point of its own
-  //    near them, and those near a cut (the closed fit's membrane over its open end caves in or
-  //    spikes at the rim; the tube is laid over data from both sides instead).
+  //    near them.
   result.joined = result.parts;
   SimplexMesh& joined = result.joined;
   std::vector<std::unique_ptr<ClosestPointQuery>> owned;
@@ -338,29 +335,9 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
     std::vector<std::uint8_t> away = facesAwayFromData(joined, *queries[i], away_distance,
                                                        static_cast<std::size_t>(params.part.cleanup.min_region),
                                                        params.part.cleanup.void_ratio * away_distance);
-    std::vector<Vec3> cut;
-    for (const PartContact& c : contacts)
-      if (c.a == i || c.b == i)
-        cut.insert(cut.end(), c.cut.begin(), c.cut.end());
-    const double trim = params.trim_distance * spacing[i];
-    const std::unique_ptr<ClosestPointQuery> near_cut =
-      cut.empty() || !(trim > 0.0) ? nullptr : makeRTreeClosestPoint(cut);
-    for (FaceId f : joined.faces()) {
-      if (joined.isBoundary(f) || partOfFace(f) != i) {
+    for (FaceId f : joined.faces())
+      if (away[f.idx()] && partOfFace(f) != i)
         away[f.idx()] = 0;
-        continue;
-      }
-      if (away[f.idx()] || !near_cut)
-        continue;
-      Vec3 c{0, 0, 0};
-      const std::vector<VertexId> vs = joined.faceVertices(f);
-      for (VertexId v : vs)
-        c += joined.position(v);
-      c = c / static_cast<double>(vs.size());
-      Vec3 near{0, 0, 0};
-      if (near_cut && near_cut->closest(c, trim, near))
-        away[f.idx()] = 1;
-    }
     for (std::vector<FaceId>& faces : faceZones(joined, away))
       zones.push_back(cutZone(joined, std::move(faces), static_cast<std::uint32_t>(i)));
   }

@@ -59,7 +59,7 @@ TEST(Noise, RatioIsZeroOnAPlaneAndSmallOnASmoothSurface)
   const double clean = estimateNoiseRatio(noisySphere(20000, 1.0, 0.0, 1));
   EXPECT_GT(clean, 0.0);
   EXPECT_LT(clean, 0.05); // curvature only: 16 neighbours span ~2 % of the radius
-  EXPECT_EQ(neighborsForNoise(clean), 4);
+  EXPECT_EQ(neighborsForNoise(clean), 1);  // one clean sample: the closest point
 }
 
 TEST(Noise, RatioGrowsWithTheNoiseAndRaisesTheNeighbours)
@@ -77,7 +77,11 @@ TEST(Noise, RatioGrowsWithTheNoiseAndRaisesTheNeighbours)
 
 TEST(Noise, NeighboursRuleAndBadInput)
 {
-  EXPECT_EQ(neighborsForNoise(0.0), 4);
+  EXPECT_EQ(neighborsForNoise(0.0), 1);
+  EXPECT_EQ(neighborsForNoise(0.15), 1);
+  EXPECT_EQ(neighborsForNoise(0.16), 2);  // 1 + 3 x 0.2 = 1.6
+  EXPECT_EQ(neighborsForNoise(0.19), 3);  // 1 + 3 x 0.8 = 3.4
+  EXPECT_EQ(neighborsForNoise(0.2), 4);
   EXPECT_EQ(neighborsForNoise(0.25), 4);
   EXPECT_EQ(neighborsForNoise(0.55), 16);
   EXPECT_EQ(neighborsForNoise(5.0), 32);

@@ -169,8 +169,14 @@ TEST(SimplexMeshReconstruction, NoisyDataIsAveragedOverMoreNeighbours)
   pcl::PolygonMesh mesh;
   s.reconstruct(mesh);
   ASSERT_FALSE(mesh.polygons.empty());
-  EXPECT_EQ(s.getUsedNeighbors(), 4);
-  EXPECT_LT(s.getNoiseRatio(), 0.25);
+  EXPECT_EQ(s.getUsedNeighbors(), 1); // one clean sample: the closest point
+  EXPECT_LT(s.getNoiseRatio(), 0.15);
+  const double clean_automatic = meanRadialError(mesh);
+  s.setNeighbors(4);
+  s.reconstruct(mesh);
+  // The mean of 4 points lies inside the sphere: the closest point fits the clean sample closer.
+  EXPECT_LT(clean_automatic, meanRadialError(mesh));
+  s.setNeighbors(0);
   s.setInputCloud(noisy);
   s.reconstruct(mesh);
   ASSERT_FALSE(mesh.polygons.empty());
@@ -549,12 +555,18 @@ TEST(SimplexMeshReconstruction, ReconstructsThroughPclsBaseInterface)
   EXPECT_TRUE(mesh.cloud.data.empty());
 }
 
-TEST(SimplexMeshReconstruction, ModelFromPartsJoinsTheHalvesOfASphere)
+TEST(SimplexMeshReconstruction, ModelFromPartsJoinsTheHalvesOfAnEllipsoid)
 {
-  // Two hemispheres as parts (indices into the cloud, a NaN point among them skipped): each is
-  // fitted apart, they meet at the equator, are connected and refitted into one closed sphere.
-  const float R = 0.3f;
-  auto cloud = sphereCloud<pcl::PointXYZ>(6000, R, 0.f, 7);
+  // The two halves of an ellipsoid (semi-axes 0.15, 0.15, 0.45) as parts (indices into the cloud,
+  // a NaN point among them skipped): each is fitted apart, they meet at z = 0, are connected and
+  // refitted into one closed ellipsoid.
+  const float a = 0.15f, c = 0.45f;
+  auto cloud = sphereCloud<pcl::PointXYZ>(8000, 1.f, 0.f, 7);
+  for (auto& p : *cloud) {
+    p.x *= a;
+    p.y *= a;
+    p.z *= c;
+  }
   pcl::PointXYZ nan_point;
   nan_point.x = nan_point.y = nan_point.z = std::numeric_limits<float>::quiet_NaN();
   cloud->push_back(nan_point);
@@ -563,7 +575,7 @@ TEST(SimplexMeshReconstruction, ModelFromPartsJoinsTheHalvesOfASphere)
     parts[std::isfinite((*cloud)[i].z) && (*cloud)[i].z < 0.f ? 0 : 1].push_back(static_cast<pcl::index_t>(i));
   pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
   s.setInitialVertices(180);
-  s.setMaxVertices(1600);
+  s.setMaxVertices(2000);
   s.setInputCloud(cloud);
   s.setParts(parts);
   pcl::PolygonMesh mesh;
@@ -573,8 +585,9 @@ TEST(SimplexMeshReconstruction, ModelFromPartsJoinsTheHalvesOfASphere)
   ASSERT_EQ(pr.junctions.size(), 1u);
   EXPECT_EQ(pr.junctions[0].problem, "");
   EXPECT_EQ(pr.part_vertices.size(), 2u);
+  // On the ellipsoid: its implicit radius sqrt((x/a)^2 + (y/a)^2 + (z/c)^2) within 3 % of 1.
   for (const auto& p : verticesOf(mesh))
-    EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), R, 0.03 * R);
+    EXPECT_NEAR(std::sqrt(p.x * p.x / (a * a) + p.y * p.y / (a * a) + p.z * p.z / (c * c)), 1.0, 0.03);
   const pcl_simplex::TriangleMesh t = pcl_simplex::toTriangleMesh(mesh);
   const auto topo = pcl_simplex::checkTriangleMesh(t);
   EXPECT_TRUE(topo.isClosedManifold());

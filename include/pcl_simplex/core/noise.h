@@ -9,13 +9,17 @@
  *   noise ratio = median over points of (RMS distance of the point's k nearest neighbours to
  *                 their least-squares plane) / (median nearest-neighbour distance)
  *
- * A clean scan or sample of a smooth surface scores about 0.1-0.25 (the neighbours depart from
- * their plane only by the surface's curvature over a few spacings); Gaussian noise raises the
- * ratio toward 1 as its standard deviation approaches the spacing. neighborsForNoise() maps the
- * ratio to k: 4 on clean data (enough to average the offsets between overlapping scans, few
- * enough to stay on curved parts), growing linearly with the noise up to 32. The measurements
- * behind the mapping (clean and noisy scans and samples, Chamfer-L1 for k = 4 ... 32) are in the
- * README's robustness results.
+ * One clean sample of a smooth surface scores about 0.1 (its neighbours depart from their plane
+ * only by the surface's curvature over a few spacings), several registered scans of it about
+ * 0.2-0.35 (the offsets between overlapping scans add to it); Gaussian noise raises the ratio
+ * toward 1 as its standard deviation approaches the spacing. neighborsForNoise() maps the ratio to
+ * k: the closest point (k = 1) on one clean sample, where any mean of several points lies inside
+ * the curved surface; 4 on clean scans (enough to average the offsets between them, few enough to
+ * stay on curved parts); growing linearly with the noise up to 32. The measurements behind the
+ * mapping (uniform samples of the hand, Igea, the genus-3 and genus-4 sets and the Cyberware face
+ * at ratio 0.07-0.10 all fit closer with k = 1 than 2 or 4, the merged bunny scans at 0.21 and 0.35
+ * closer with 4 and 8 than with 1 or 2; noisy scans and samples, Chamfer-L1 for k = 4 ... 32) are
+ * in the README's results.
  */
 #pragma once
 
@@ -39,9 +43,10 @@ constexpr std::size_t kNoiseSamples = 2000;
 double estimateNoiseRatio(const std::vector<Vec3>& points, int k = kNoiseNeighbors, std::size_t max_samples = kNoiseSamples,
                           int threads = 0);
 
-/** \brief Number of nearest points the external force averages for a noise ratio: 4 up to 0.25,
-  *  then 4 + 40 (ratio - 0.25), rounded, at most 32 (fitted to the measurements in the README).
-  *  A non-finite or negative ratio gives 4. */
+/** \brief Number of nearest points the external force averages for a noise ratio: 1 up to 0.15,
+  *  rising linearly to 4 at 0.2, 4 up to 0.25, then 4 + 40 (ratio - 0.25), rounded, at most 32
+  *  (fitted to the measurements in the file documentation). A non-finite or negative ratio (noise
+  *  unknown) gives 4. */
 int neighborsForNoise(double ratio);
 
 /** \brief Smallest eigenvalue of the symmetric 3x3 matrix [a00 a01 a02; a01 a11 a12; a02 a12 a22]

@@ -13,9 +13,7 @@
  *  2. **contacts**: two parts meet where their points are neighbours (partContacts()). The contacts
  *     with the most points that join parts not joined yet are kept (a spanning forest: no junction
  *     closes a loop, so joined parts keep the sum of their genera);
- *  3. **join**: the part meshes are kept in one SimplexMesh (appendMesh()). A part's cut zones are
- *     its faces with no point of its own near them or near a cut (PartsParams::trim_distance);
- *     for each contact kept, the cut zone of each of its two parts nearest the contact is opened
+ *  3. **join**: the part meshes are kept in one SimplexMesh (appendMesh()). For each contact kept, the cut zone of each of its two parts nearest the contact is opened
  *     into a hole (openZones(), end_contours.h; with what the zone encloses, and pieces the opening
  *     cuts off are dropped) and the two holes are connected into a tube (T4, connect(),
  *     topology_cut.h). The tube, one band of faces as long as the gap between the rims, is split
@@ -24,6 +22,10 @@
  *  4. **whole**: the joined mesh is the initial mesh of reconstructSurface() on all the points. Its
  *     approach, rigid (ApproachParams::rigidity rings), smooths away the crease of each junction
  *     (a normal and curvature discontinuity) before the levels, adaptation and clean-up refit it.
+ *
+ * Limits: a part is started from a sphere, which suits parts deeper than their cut is wide (a
+ * finger, a limb); a part that is a wide shallow bowl (a hemisphere cut off a sphere) is fitted as
+ * a lens, off its data, its cut zone is not found and the joint fails (Junction::problem).
  */
 #pragma once
 
@@ -49,7 +51,6 @@ struct PartContact
   std::uint32_t a = 0, b = 0;   ///< the parts, a < b
   std::size_t points = 0;       ///< points of a near b plus points of b near a
   Vec3 centre{0, 0, 0};         ///< their mean
-  std::vector<Vec3> cut;        ///< those points (the cut between the two parts)
 };
 
 /** \brief The contacts between parts: points of part a with a point of part b within
@@ -93,10 +94,6 @@ struct PartsParams
     *  median point spacing (facesAwayFromData(), with part.cleanup's min_region and void_ratio),
     *  (0, 1000]. */
   double cut_distance = 3.0;
-  /** \brief A part's faces within trim_distance x its median spacing of a cut (PartContact::cut)
-    *  join its cut zones, [0, 1000]: a closed fit of a part spans its open end with a membrane
-    *  that caves in or spikes at the rim, and the tube is better laid over data from both sides. */
-  double trim_distance = 4.0;
   /** \brief A contact's zone on a part is the cut zone whose rim centre is nearest the contact's
     *  centre, within zone_reach x the rim's mean radius, (0, 100]. */
   double zone_reach = 2.0;

@@ -48,8 +48,8 @@ struct DataParams
     *  when a fixed closest-point query is given (it indexes every point). */
   double outlier_factor = 3.0;
   /** \brief k of the external force's target (the mean of the k nearest points), 1 to 64; 1 is the
-    *  paper's closest point; 0 chooses it from the data's noise ratio (noise.h: 4 on clean scans,
-    *  up to 32 on noisy ones). A larger k averages more noise but biases the fit: the mean of k
+    *  paper's closest point; 0 chooses it from the data's noise ratio (noise.h: 1 on one clean
+    *  sample, 4 on clean scans, up to 32 on noisy ones). A larger k averages more noise but biases the fit: the mean of k
     *  points lies inside a curved surface, and on thin parts it mixes both sides. */
   int neighbors = 0;
 };
