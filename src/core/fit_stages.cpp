@@ -197,6 +197,10 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   if (k == 0) {
     result.noise_ratio = detail::estimateNoiseRatio(data.points, index, kNoiseNeighbors, kNoiseSamples, threads);
     k = neighborsForNoise(result.noise_ratio);
+    // Isolated points set aside mark contaminated data: outliers near the surface stayed, and a
+    // single closest point follows each of them.
+    if (static_cast<double>(result.removed_outliers) > kContaminatedShare * static_cast<double>(points.size()))
+      k = std::max(k, kContaminatedNeighbors);
   }
   k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
   data.neighbors = std::max(1, k);

@@ -1,5 +1,8 @@
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/noise.h>
+#include <pcl_simplex/core/reconstruction.h>
+
+#include "test_meshes.h"
 
 #include <gtest/gtest.h>
 
@@ -96,4 +99,23 @@ TEST(Noise, NeighboursRuleAndBadInput)
   EXPECT_THROW(estimateNoiseRatio(pts, 16, 0), InvalidInputError);
   pts[7].y = std::numeric_limits<double>::infinity();
   EXPECT_THROW(estimateNoiseRatio(pts), InvalidInputError);
+}
+
+TEST(Noise, OutliersSetAsideKeepTheMeanOfFourOnCleanData)
+{
+  // A clean sample takes the closest point; the same sample with 2 % of uniform outliers in a box
+  // around it (most set aside as isolated, more than 1 in 1,000 of the points) averages 4.
+  std::vector<Vec3> pts = noisySphere(5000, 1.0, 0.0, 5);
+  ReconstructionParams p;
+  p.max_vertices = 500;
+  p.approach.initial_vertices = 180;
+  const ReconstructionResult clean = reconstructSurface(pts, p);
+  EXPECT_EQ(clean.removed_outliers, 0u);
+  EXPECT_EQ(clean.neighbors, 1);
+  for (int i = 0; i < 100; ++i)
+    pts.push_back({4.0 * test::unitRandom(9, 3 * i) - 2.0, 4.0 * test::unitRandom(9, 3 * i + 1) - 2.0,
+                   4.0 * test::unitRandom(9, 3 * i + 2) - 2.0});
+  const ReconstructionResult dirty = reconstructSurface(pts, p);
+  EXPECT_GT(static_cast<double>(dirty.removed_outliers), kContaminatedShare * static_cast<double>(pts.size()));
+  EXPECT_EQ(dirty.neighbors, kContaminatedNeighbors);
 }

@@ -19,7 +19,7 @@
  * mapping (uniform samples of the hand, Igea, the genus-3 and genus-4 sets and the Cyberware face
  * at ratio 0.07-0.10 all fit closer with k = 1 than 2 or 4, the merged bunny scans at 0.21 and 0.35
  * closer with 4 and 8 than with 1 or 2; noisy scans and samples, Chamfer-L1 for k = 4 ... 32) are
- * in the README's results.
+ * in the README's results. Data with outliers averages at least 4 (kContaminatedShare).
  */
 #pragma once
 
@@ -48,6 +48,15 @@ double estimateNoiseRatio(const std::vector<Vec3>& points, int k = kNoiseNeighbo
   *  (fitted to the measurements in the file documentation). A non-finite or negative ratio (noise
   *  unknown) gives 4. */
 int neighborsForNoise(double ratio);
+
+/** \brief When the isolated-point test (outliers.h) sets aside more than this share of the points
+  *  (1 in 1,000), the data is taken for contaminated and the force averages at least
+  *  kContaminatedNeighbors points whatever its noise ratio: the outliers near the surface stay, and
+  *  the closest point follows each of them. Clean samples and scans lose none to a few in 10,000
+  *  (the Cyberware face 0.05 %, the full bunny 0.004 %); 1 % of uniform outliers in the box set
+  *  aside about 0.5 %. */
+constexpr double kContaminatedShare = 1e-3;
+constexpr int kContaminatedNeighbors = 4;
 
 /** \brief Smallest eigenvalue of the symmetric 3x3 matrix [a00 a01 a02; a01 a11 a12; a02 a12 a22]
   *  (closed form, Smith 1961). */
