@@ -98,9 +98,9 @@ view_of() {
 }
 
 # record_commit FILE: the commit measured, and the tracked files that differ from it (none for a
-# clean measurement).
+# clean measurement; the pictures this run writes to bench/results do not count).
 record_commit() {
-  { git rev-parse --short HEAD; git diff --name-only HEAD -- | paste -sd' ' | sed 's/^./(uncommitted: &/; s/.$/&)/'; } \
+  { git rev-parse --short HEAD; git diff --name-only HEAD -- . ':!bench/results' | paste -sd' ' | sed 's/^./(uncommitted: &/; s/.$/&)/'; } \
     2> /dev/null | paste -sd' ' | sed 's/ *$//' > "$1" || true
 }
 

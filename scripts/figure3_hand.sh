@@ -32,8 +32,11 @@ t_parts=$(seconds "$OUT/parts.log" "$bin/pcl_simplex_reconstruct" "$HAND/hand_50
   "${PARTS[@]}" -parts_output "$OUT/hand_apart.ply" -quiet)
 t_parts30=$(seconds "$OUT/parts30.log" "$bin/pcl_simplex_reconstruct" "$HAND/hand_50k.pcd" "$OUT/hand_parts30.ply" \
   "${PARTS[@]}" -max_vertices 30000 -quiet)
+t_parts40=$(seconds "$OUT/parts40.log" "$bin/pcl_simplex_reconstruct" "$HAND/hand_50k.pcd" "$OUT/hand_parts40.ply" \
+  "${PARTS[@]}" -max_vertices 40000 -quiet)
 t_single=$(seconds "$OUT/single.log" "$bin/pcl_simplex_reconstruct" "$HAND/hand_50k.pcd" "$OUT/hand_single.ply" -quiet)
 rows=("hand_parts|from parts (6 fits, 5 joints)|$t_parts" "hand_parts30|from parts, -max_vertices 30000|$t_parts30"
+      "hand_parts40|from parts, -max_vertices 40000|$t_parts40"
       "hand_single|one fit of the whole cloud|$t_single")
 if [ -f out/suite/hand/input.pcd ] && command -v pcl_poisson_reconstruction > /dev/null; then
   t_poisson=$(seconds "$OUT/poisson.log" pcl_poisson_reconstruction out/suite/hand/input.pcd \

@@ -143,8 +143,9 @@ the joined mesh is refitted to all the points. All in one run, measured against 
 ![Figure 3: the six parts fitted apart, then connected and refitted](bench/results/figure3_hand.png)
 
 The parts get half the vertex budget (`PartsParams::parts_budget`), the whole fit refines the rest
-where it is needed. At 40,000 vertices the refit is not reliable yet: the junctions on the back of
-the hand can come out with a few holes and a loose piece (the tool prints the holes it opened).
+where it is needed. A wall time from one run is noisy on this machine: paired with Poisson run by
+run (`farm-bench -n 5 --vs`), the hand from parts at 40,000 vertices took 1.37 x Poisson's wall
+time (4.95 s against 3.65 s, medians).
 """),
         ("Single views (`scripts/single_view.sh`)", lambda: f"""
 PCL's single-frame clouds with the defaults: `milk.pcd` (unorganized, one side of a carton), a
@@ -180,7 +181,7 @@ opened). It has no non-manifold edge. Isolated points are ignored (`-outliers 3`
 outliers barely change its result on the bunny, where Poisson degrades tenfold; on the torus they
 leave 2 to 4 pieces. On noisy inputs the external force averages more points (the noise ratio of
 `core/noise.h` picks 14–28 of them here instead of 4), which keeps pcl_simplex ahead at every noise
-level (at 1 % noise its Chamfer-L1 is 27 % below the next method on the bunny, 50 % on the torus).
+level (at 1 % noise its Chamfer-L1 is 26 % below the next method on the bunny, 50 % on the torus).
 The bunny without 3 of its 10 scans encloses no volume the envelope can close and is no single
 view; 36 % of its points lie behind others along its principal plane's normal (`layeredShare()`,
 `core/plane_start.h`: no height field), so it starts from a sphere, not a plane patch, and comes
