@@ -134,12 +134,12 @@ makeOptions(Settings& s)
     .defaultText("sphere")
     .texts("-part", s.part_boxes, "xmin,ymin,zmin,xmax,ymax,zmax",
            "a model from parts (paper 4.4): the points in this box are one part (a point in\n"
-           "several boxes goes to the first); repeat for each part. Each part is fitted from a\n"
-           "sphere, the parts are connected where they face each other and the joined mesh is\n"
-           "refitted to all the points. The points in no part form one more part")
+           "several boxes goes to the first). Each part is fitted from a sphere, the parts are\n"
+           "connected where their points meet and the joined mesh is refitted to all the points.\n"
+           "The points in no part form one more part")
     .texts("-part_indices", s.part_files, "file.txt",
-           "a part as a list of point indices (0-based, whitespace-separated); repeatable,\n"
-           "with or without -part")
+           "a part as a list of point indices (0-based, whitespace-separated), with or\n"
+           "without -part")
     .text("-parts_output", s.parts_output, "parts.{ply,vtk,obj}",
           "also write the fitted parts before they are joined")
     .flag("-polygons", s.polygons,
