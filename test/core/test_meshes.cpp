@@ -1,5 +1,6 @@
 #include "test_meshes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -142,6 +143,19 @@ withoutTriangles(const TriangleMesh& mesh, std::size_t first, std::size_t count)
     if (t < first || t >= first + count)
       out.triangles.push_back(mesh.triangles[t]);
   return out;
+}
+
+std::vector<Vec3>
+fibonacciSphere(int n, double R)
+{
+  std::vector<Vec3> pts;
+  pts.reserve(static_cast<std::size_t>(std::max(0, n)));
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), a = golden * i;
+    pts.push_back({R * r * std::cos(a), R * r * std::sin(a), R * z});
+  }
+  return pts;
 }
 
 double

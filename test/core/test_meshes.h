@@ -44,6 +44,11 @@ bumpyTorus(double R, double r, int u, int v, double amplitude, int k_u, int k_v)
 TriangleMesh
 withoutTriangles(const TriangleMesh& mesh, std::size_t first, std::size_t count);
 
+/** \brief n points evenly spread on the sphere of radius R about the origin (Fibonacci lattice,
+ * point i at height z = R (1 - 2 (i + 1/2) / n)). */
+std::vector<Vec3>
+fibonacciSphere(int n, double R = 1.0);
+
 /** \brief Deterministic uniform double in [0, 1) from (seed, i) (SplitMix64). */
 double
 unitRandom(std::uint64_t seed, std::uint64_t i);

@@ -20,12 +20,9 @@ noisySphere(int n, double R, double sigma, unsigned seed)
 {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<Vec3> pts;
-  const double golden = kPi * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), a = golden * i;
-    pts.push_back(Vec3{R * r * std::cos(a), R * r * std::sin(a), R * z} + sigma * Vec3{g(rng), g(rng), g(rng)});
-  }
+  std::vector<Vec3> pts = test::fibonacciSphere(n, R);
+  for (Vec3& p : pts)
+    p = p + sigma * Vec3{g(rng), g(rng), g(rng)};
   return pts;
 }
 

@@ -1,4 +1,5 @@
 #include "support/fixtures.h"
+#include "test_meshes.h"
 
 #include <pcl_simplex/core/bvh_intersection_finder.h>
 #include <pcl_simplex/core/errors.h>
@@ -138,18 +139,15 @@ TEST(PlaneStart, ASingleViewGetsASheetOverTheSensorsDirections)
 
 namespace {
 
-/** Points on the unit sphere with z below zmax (a closed object with a hole no scan saw), on a
-  * Fibonacci spiral over the whole sphere. */
+/** Of n points on the unit sphere (test::fibonacciSphere()), those with z below zmax: a closed
+  * object with a hole no scan saw. */
 std::vector<Vec3>
 openSpherePoints(int n, double zmax)
 {
   std::vector<Vec3> pts;
-  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < n; ++i) {
-    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), a = golden * i;
-    if (z < zmax)
-      pts.push_back({r * std::cos(a), r * std::sin(a), z});
-  }
+  for (const Vec3& p : test::fibonacciSphere(n))
+    if (p.z < zmax)
+      pts.push_back(p);
   return pts;
 }
 
