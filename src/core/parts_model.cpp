@@ -5,12 +5,12 @@
 #include <pcl_simplex/core/missing_data.h>
 #include <pcl_simplex/core/parts_model.h>
 #include <pcl_simplex/core/topology_cut.h>
+#include <pcl_simplex/core/validation.h>
 
 #include "union_find.h"
 
 #include <algorithm>
 #include <limits>
-#include <numeric>
 
 namespace pcl_simplex {
 
@@ -100,26 +100,6 @@ nearestHole(const SimplexMesh& mesh, const std::vector<std::uint32_t>& part_of_v
     }
   }
   return best;
-}
-
-/** Connected component of each vertex slot (kInvalidIndex for dead slots); count: how many. */
-std::vector<std::uint32_t>
-componentLabels(const SimplexMesh& mesh, std::size_t* count)
-{
-  detail::UnionFind sets(mesh.vertexCapacity());
-  for (VertexId v : mesh.vertices())
-    for (VertexId w : mesh.neighbors(v))
-      sets.unite(v.idx(), w.idx());
-  std::vector<std::uint32_t> label(mesh.vertexCapacity(), kInvalidIndex), of_root(mesh.vertexCapacity(), kInvalidIndex);
-  std::uint32_t next = 0;
-  for (VertexId v : mesh.vertices()) {
-    const std::uint32_t r = sets.find(v.idx());
-    if (of_root[r] == kInvalidIndex)
-      of_root[r] = next++;
-    label[v.idx()] = of_root[r];
-  }
-  *count = next;
-  return label;
 }
 
 /** Mean length of the edges along hole h's cycle. */

@@ -2,20 +2,13 @@
 
 #include "union_find.h"
 
-#include <numeric>
 #include <sstream>
 
 namespace pcl_simplex {
 
-
-TopologyStats
-computeTopology(const SimplexMesh& mesh)
+std::vector<std::uint32_t>
+componentLabels(const SimplexMesh& mesh, std::size_t* count)
 {
-  TopologyStats t;
-  t.vertices = mesh.numVertices();
-  t.edges = mesh.numEdges();
-  t.faces = mesh.numSurfaceFaces();
-  t.boundaries = mesh.numBoundaryFaces();
   const auto& twin = mesh.rawTwin(); // the validator's own view: tolerates broken twins
   detail::UnionFind sets(mesh.vertexCapacity());
   for (VertexId v : mesh.vertices())
@@ -25,9 +18,28 @@ computeTopology(const SimplexMesh& mesh)
         continue;
       sets.unite(v.idx(), d / 3);
     }
-  for (VertexId v : mesh.vertices())
-    if (sets.find(v.idx()) == v.idx())
-      ++t.components;
+  std::vector<std::uint32_t> label(mesh.vertexCapacity(), kInvalidIndex), of_root(mesh.vertexCapacity(), kInvalidIndex);
+  std::uint32_t next = 0;
+  for (VertexId v : mesh.vertices()) {
+    const std::uint32_t r = sets.find(v.idx());
+    if (of_root[r] == kInvalidIndex)
+      of_root[r] = next++;
+    label[v.idx()] = of_root[r];
+  }
+  if (count != nullptr)
+    *count = next;
+  return label;
+}
+
+TopologyStats
+computeTopology(const SimplexMesh& mesh)
+{
+  TopologyStats t;
+  t.vertices = mesh.numVertices();
+  t.edges = mesh.numEdges();
+  t.faces = mesh.numSurfaceFaces();
+  t.boundaries = mesh.numBoundaryFaces();
+  componentLabels(mesh, &t.components);
   t.euler_characteristic = static_cast<long>(t.vertices) - static_cast<long>(t.edges) + static_cast<long>(t.faces);
   // sum_c (2 - 2 g_c - b_c) = 2C - 2g - b
   t.genus = (2 * static_cast<long>(t.components) - static_cast<long>(t.boundaries) - t.euler_characteristic) / 2;

@@ -23,6 +23,11 @@ struct TopologyStats
   long genus = 0;                 ///< g from V - E + F = 2C - 2g - b (summed over components)
 };
 
+/** \brief Connected component of each vertex slot, numbered 0, 1, ... in the order of their lowest
+  *  vertex id (kInvalidIndex for dead slots), following the twins as stored (broken ones ignored).
+  * \param[out] count the number of components (optional) */
+std::vector<std::uint32_t> componentLabels(const SimplexMesh& mesh, std::size_t* count = nullptr);
+
 /** \brief Compute counts, components, Euler characteristic and genus (no validity checks). */
 TopologyStats computeTopology(const SimplexMesh& mesh);
 
