@@ -16,10 +16,9 @@
  * k: the closest point (k = 1) on one clean sample, where any mean of several points lies inside
  * the curved surface; 4 on clean scans (enough to average the offsets between them, few enough to
  * stay on curved parts); growing linearly with the noise up to 32. The measurements behind the
- * mapping (uniform samples of the hand, Igea, the genus-3 and genus-4 sets and the Cyberware face
- * at ratio 0.07-0.10 all fit closer with k = 1 than 2 or 4, the merged bunny scans at 0.21 and 0.35
- * closer with 4 and 8 than with 1 or 2; noisy scans and samples, Chamfer-L1 for k = 4 ... 32) are
- * in the README's results. Data with outliers averages at least 4 (kContaminatedShare).
+ * mapping (uniform samples and merged scans with k = 1, 2, 4, 8; noisy scans and samples with
+ * k = 4 ... 32) are in the README ("How it works"). Data with outliers averages at least 4
+ * (kContaminatedShare).
  */
 #pragma once
 
@@ -52,9 +51,9 @@ int neighborsForNoise(double ratio);
 /** \brief When the isolated-point test (outliers.h) sets aside more than this share of the points
   *  (1 in 1,000), the data is taken for contaminated and the force averages at least
   *  kContaminatedNeighbors points whatever its noise ratio: the outliers near the surface stay, and
-  *  the closest point follows each of them. Clean samples and scans lose none to a few in 10,000
-  *  (the Cyberware face 0.05 %, the full bunny 0.004 %); 1 % of uniform outliers in the box set
-  *  aside about 0.5 %. */
+  *  the closest point follows each of them. Clean samples and scans lose none or a few in 10,000;
+  *  uniform outliers in the data's box, about half of them (the others lie near the surface). The
+  *  measurements are in the README ("How it works"). */
 constexpr double kContaminatedShare = 1e-3;
 constexpr int kContaminatedNeighbors = 4;
 
