@@ -121,8 +121,9 @@ makeOptions(Settings& s)
     .text("-start", s.start, "envelope|sphere|sheet",
           "initial mesh: the envelope of the data (its genus; when the data encloses no volume,\n"
           "for a single view the sheet over the camera's directions fitted along its rays, a\n"
-          "plane patch for a height field, a sphere for an open scan of a closed object), a sphere of -vertices vertices, or an open sheet draped over\n"
-          "the points as the file's VIEWPOINT sees them (along the rays for a pinhole range image)")
+          "plane patch for a height field, a sphere for an open scan of a closed object), a\n"
+          "sphere of -vertices vertices, or an open sheet draped over the points as the file's\n"
+          "VIEWPOINT sees them (along the rays for a pinhole range image)")
     .integer("-envelope_resolution", p.approach.envelope.resolution, Range::closed(16, 1024), "N",
              "voxels along the diagonal of the envelope's grid (holes narrower than about\n"
              "2 voxels are closed)")

@@ -144,10 +144,10 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
     result.envelope.mesh = SimplexMesh();
     // Data that encloses no volume is a single view when the viewpoint sees nearly all of its points
     // (a pinhole range image is one): it starts from the sheet over the viewpoint's directions and
-    // is fitted along its rays. An open scan of a closed object (views merged around it, a hole
-    // where none saw it) is no height field over one viewpoint: it starts from a plane patch.
-    // A plane patch suits a height field over the principal plane; an open scan of a closed object
-    // (its far side behind its near side along that plane's normal) starts from a sphere.
+    // is fitted along its rays. Otherwise a height field over the principal plane starts from a
+    // plane patch, and an open scan of a closed object (views merged around it, a hole where none
+    // saw it: its far side behind its near side along that plane's normal, by the same share as
+    // from a single viewpoint) from a sphere.
     if (!encloses) {
       if (inputs.pinhole_view || occludedShare(data.points, inputs.viewpoint) < kSingleViewOccludedShare) {
         SimplexMesh s = sheet();
