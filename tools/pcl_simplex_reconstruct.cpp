@@ -431,8 +431,10 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   // Self-intersections left: after untangle(), or counted here when it is off (-untangle 0).
   std::size_t crossing = r.untangled.final_triangles;
   if (r.untangled.initial_triangles > 0)
-    print_info("  self-intersecting triangles: %zu, after %d untangle passes %zu\n", r.untangled.initial_triangles,
-               r.untangled.passes, r.untangled.final_triangles);
+    print_info("  self-intersecting triangles: %zu, after %zu faces given their surface point and %d untangle "
+               "passes %zu\n",
+               r.untangled.initial_triangles, r.untangled.on_surface_faces, r.untangled.passes,
+               r.untangled.final_triangles);
   if (p.cleanup.untangle_passes == 0) {
     const std::vector<std::uint8_t> flags =
       pcl_simplex::BvhIntersectionFinder(p.threads).intersectingTriangles(pcl_simplex::toTriangleMesh(

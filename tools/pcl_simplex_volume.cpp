@@ -377,7 +377,7 @@ main(int argc, char** argv)
   if (drew)
     std::fprintf(stderr, "\n");
   pcl::PolygonMesh mesh;
-  pcl_simplex::toPolygonMesh(r.fit.mesh, s.polygons, mesh);
+  pcl_simplex::toPolygonMesh(r.fit.mesh, s.polygons, mesh, {}, r.fit.facePoints());
   if (mesh.polygons.empty()) {
     print_error("The fit left no face (every face is away from the iso-surface)\n");
     return kExitFitFailed;

@@ -328,6 +328,7 @@ untangleMesh(FitContext& fit, const IntersectionFinder* intersections)
   UntangleParams up;
   up.passes = fit.params.cleanup.untangle_passes;
   up.ray_origin = fit.ray_origin;
+  up.face_points = fit.facePoints();
   return untangle(fit.mesh, intersections != nullptr ? *intersections : bvh, up);
 }
 

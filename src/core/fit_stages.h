@@ -83,8 +83,15 @@ struct FitContext
   /** Vertices move along the rays from this viewpoint only (DeformationParams::along_rays): set for
     * a sheet laid over a single view's directions. */
   std::optional<Vec3> ray_origin;
-  /** The output's face points: centroids for a sheet fitted along rays (FacePoints::Centroid). */
-  FacePoints facePoints() const { return ray_origin ? FacePoints::Centroid : FacePoints::OnSurface; }
+  /** The output's face points: centroids for a sheet fitted along rays; where the tangent planes meet
+    * when the vertices are attracted to single points (data taken as samples of the surface), else
+    * on the smooth surface through the vertices. */
+  FacePoints facePoints() const
+  {
+    if (ray_origin)
+      return FacePoints::Centroid;
+    return data.neighbors == 1 ? FacePoints::TangentPlanes : FacePoints::OnSurface;
+  }
 };
 
 /** A stage-0 report (ProgressInfo::task) to inputs.progress, if any, with the seconds since started;

@@ -224,6 +224,7 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   result.levels = fit.levels;
   result.vertex_budget = fit.budget;
   result.point_spacing = data.spacing;
+  result.face_points = fit.facePoints();
   lap("start");
 
   if (result.start == InitialShape::Sheet)

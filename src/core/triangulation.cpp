@@ -34,37 +34,115 @@ solve3(const double A[3][3], const Vec3& b, Vec3& x)
 
 } // namespace
 
-Vec3
-facePoint(const SimplexMesh& mesh, FaceId f, FacePoints where)
+namespace {
+
+/** The sums of the face point's normal equations over a face's vertices (see the file doc). */
+struct FaceQuadric
 {
-  return where == FacePoints::Centroid ? faceCentroid(mesh, f) : facePoint(mesh, f);
+  double planes[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}; ///< sum_k n_k n_k^T
+  Vec3 plane_rhs{0, 0, 0};                                 ///< sum_k (n_k . P_k) n_k
+  Vec3 sum{0, 0, 0};                                       ///< sum_k P_k
+  /** The system for beta = 1, summed per vertex as such (its rounding is the output's since the
+    * first release, and the fit's choices downstream depend on it). */
+  double unit[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  Vec3 unit_rhs{0, 0, 0};
+  int count = 0;
+
+  FaceQuadric(const SimplexMesh& mesh, FaceId f)
+  {
+    const DartId start = mesh.faceDart(f);
+    DartId d = start;
+    do {
+      const VertexId v = SimplexMesh::vertexOf(d);
+      const Vec3& p = mesh.position(v);
+      const Vec3 n = vertexGeometry(mesh, v).normal; // zero when degenerate: only the point term remains
+      const double nn[3] = {n.x, n.y, n.z};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          planes[i][j] += nn[i] * nn[j];
+          unit[i][j] += (i == j ? 1.0 : 0.0) + nn[i] * nn[j];
+        }
+      plane_rhs += dot(n, p) * n;
+      unit_rhs += p + dot(n, p) * n;
+      sum += p;
+      ++count;
+      d = mesh.faceNext(d);
+    } while (d != start);
+  }
+
+  Vec3 centroid() const { return sum / static_cast<double>(count); }
+
+  /** The minimiser for beta = 1, or the centroid when the system is singular. */
+  Vec3 solveUnit() const
+  {
+    Vec3 x;
+    return solve3(unit, unit_rhs, x) ? x : centroid();
+  }
+
+  /** The minimiser for vertex weight beta, or the centroid when the system is singular. */
+  Vec3 solve(double beta) const
+  {
+    double A[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        A[i][j] = planes[i][j] + (i == j ? beta * count : 0.0);
+    Vec3 x;
+    return solve3(A, beta * sum + plane_rhs, x) ? x : centroid();
+  }
+};
+
+} // namespace
+
+Vec3
+facePoint(const SimplexMesh& mesh, FaceId f, FacePoints where, FaceProperty<std::uint8_t> on_surface)
+{
+  switch (where) {
+  case FacePoints::Centroid:
+    return faceCentroid(mesh, f);
+  case FacePoints::TangentPlanes:
+    if (!(on_surface && on_surface[f] != 0))
+      return tangentPlanesPoint(mesh, f);
+    break;
+  case FacePoints::OnSurface:
+    break;
+  }
+  return facePoint(mesh, f);
 }
 
 Vec3
 facePoint(const SimplexMesh& mesh, FaceId f)
 {
-  double A[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  Vec3 b{0, 0, 0};
-  Vec3 centroid{0, 0, 0};
-  int k = 0;
+  return FaceQuadric(mesh, f).solveUnit();
+}
+
+Vec3
+tangentPlanesPoint(const SimplexMesh& mesh, FaceId f)
+{
+  const FaceQuadric q(mesh, f);
+  const Vec3 on_surface = q.solveUnit();
+  const Vec3 planes = q.solve(kTangentPlanesVertexWeight);
+  const Vec3 c = q.centroid();
+  double radius = 0.0;
   const DartId start = mesh.faceDart(f);
   DartId d = start;
   do {
-    const VertexId v = SimplexMesh::vertexOf(d);
-    const Vec3& p = mesh.position(v);
-    const Vec3 n = vertexGeometry(mesh, v).normal; // zero when degenerate: only the point term remains
-    const double nn[3] = {n.x, n.y, n.z};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        A[i][j] += (i == j ? 1.0 : 0.0) + nn[i] * nn[j];
-    b += p + dot(n, p) * n;
-    centroid += p;
-    ++k;
+    radius += norm(mesh.position(SimplexMesh::vertexOf(d)) - c);
     d = mesh.faceNext(d);
   } while (d != start);
-  centroid = centroid / static_cast<double>(k);
-  Vec3 x;
-  return solve3(A, b, x) ? x : centroid;
+  radius /= static_cast<double>(q.count);
+  if (!(norm(planes - on_surface) <= kTangentPlanesMaxShift * radius))
+    return on_surface;
+  d = start;
+  do {
+    const Vec3& a = mesh.position(SimplexMesh::vertexOf(d));
+    const Vec3& b = mesh.position(SimplexMesh::vertexOf(mesh.faceNext(d)));
+    const Vec3 n_surface = cross(a - on_surface, b - on_surface);
+    const Vec3 n_planes = cross(a - planes, b - planes);
+    if (!(dot(n_surface, n_planes) >= kTangentPlanesMinCos * norm(n_surface) * norm(n_planes)))
+      return on_surface;
+    d = mesh.faceNext(d);
+  } while (d != start);
+  return planes;
 }
 
 bool
@@ -90,6 +168,9 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
   TriangleMesh out;
   if (hole_vertices)
     hole_vertices->clear();
+  const FaceProperty<std::uint8_t> on_surface = face_points == FacePoints::TangentPlanes
+                                                    ? mesh.getFaceProperty<std::uint8_t>(kOnSurfaceFacesProperty)
+                                                    : FaceProperty<std::uint8_t>();
   if (mode == TriangulationMode::FaceFan) {
     const std::vector<std::uint8_t> used = outputVertices(mesh, omit_faces);
     std::vector<std::uint32_t> index(mesh.vertexCapacity(), kInvalidIndex);
@@ -103,7 +184,7 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
       if (!isOutputFace(mesh, f, omit_faces))
         continue;
       const std::uint32_t c = static_cast<std::uint32_t>(out.points.size());
-      out.points.push_back(facePoint(mesh, f, face_points));
+      out.points.push_back(facePoint(mesh, f, face_points, on_surface));
       const DartId start = mesh.faceDart(f);
       DartId d = start;
       do {
@@ -126,7 +207,7 @@ toTriangleMesh(const SimplexMesh& mesh, TriangulationMode mode, std::vector<std:
       out.points.push_back(faceCentroid(mesh, f));
     }
     else
-      out.points.push_back(facePoint(mesh, f, face_points));
+      out.points.push_back(facePoint(mesh, f, face_points, on_surface));
   }
   for (VertexId v : mesh.vertices())
     out.triangles.push_back({index[mesh.vertexFace(v, 0).idx()], index[mesh.vertexFace(v, 1).idx()],

@@ -30,6 +30,10 @@ facesOfTriangles(const SimplexMesh& mesh, const std::vector<std::uint8_t>& trian
 
 namespace {
 
+/** Rounds of giving crossing faces the surface point before the smoothing (FacePoints::TangentPlanes):
+  * the faces next to a flagged one can cross in turn, rarely more than twice. */
+constexpr int kOnSurfaceRounds = 3;
+
 std::size_t
 countFlags(const std::vector<std::uint8_t>& flags)
 {
@@ -70,12 +74,35 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
   if (params.rings < 0 || params.rings > 32)
     throw InvalidInputError("untangle rings = " + std::to_string(params.rings) + ", expected 0 to 32");
   UntangleReport report;
-  const FacePoints face_points = params.ray_origin ? FacePoints::Centroid : FacePoints::OnSurface;
+  const FacePoints face_points = params.ray_origin ? FacePoints::Centroid : params.face_points;
   const auto triangles = [&]() { return toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, {}, face_points); };
   std::vector<std::uint8_t> crossing = finder.intersectingTriangles(triangles());
   report.initial_triangles = report.final_triangles = countFlags(crossing);
   if (report.initial_triangles == 0 || params.passes == 0)
     return report;
+  if (face_points == FacePoints::TangentPlanes) {
+    FaceProperty<std::uint8_t> on_surface = mesh.faceProperty<std::uint8_t>(kOnSurfaceFacesProperty, 0);
+    for (int round = 0; round < kOnSurfaceRounds && report.final_triangles > 0; ++round) {
+      const std::vector<std::uint8_t> faces = facesOfTriangles(mesh, crossing);
+      std::vector<std::uint8_t> candidates;
+      std::size_t newly = 0;
+      for (FaceId f : mesh.faces()) {
+        if (mesh.isBoundary(f))
+          continue;
+        if (faces[f.idx()] && on_surface[f] == 0) {
+          on_surface[f] = 1;
+          ++newly;
+        }
+        candidates.insert(candidates.end(), static_cast<std::size_t>(mesh.faceDegree(f)), faces[f.idx()]);
+      }
+      if (newly == 0)
+        break;
+      report.on_surface_faces += newly;
+      // Every crossing left or new has a triangle of a face that crossed: only the flagged ones moved.
+      crossing = finder.intersectingTriangles(triangles(), candidates);
+      report.final_triangles = countFlags(crossing);
+    }
+  }
   std::vector<std::uint8_t> released(mesh.vertexCapacity(), 0);
   std::vector<VertexId> patch, frontier, next;
   std::vector<Vec3> smoothed;

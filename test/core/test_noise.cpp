@@ -116,3 +116,28 @@ TEST(Noise, OutliersSetAsideKeepTheMeanOfFourOnCleanData)
   EXPECT_GT(static_cast<double>(dirty.removed_outliers), kContaminatedShare * static_cast<double>(pts.size()));
   EXPECT_EQ(dirty.neighbors, kContaminatedNeighbors);
 }
+
+TEST(Noise, CleanSamplesPutTheFacePointsOnTheTangentPlanesNoisyOnesOnTheSurface)
+{
+  // On a clean sample the vertices sit on the surface and their tangent planes follow it: the
+  // output's face points go where the planes meet and its triangles lie closer to the sphere than
+  // with the surface points. Noisy vertices' planes scatter: the output keeps the surface points.
+  ReconstructionParams p;
+  p.max_vertices = 2000;
+  p.approach.initial_vertices = 320;
+  const ReconstructionResult clean = reconstructSurface(noisySphere(20000, 1.0, 0.0, 6), p);
+  ASSERT_EQ(clean.neighbors, 1);
+  EXPECT_EQ(clean.facePoints(), FacePoints::TangentPlanes);
+  const auto error = [](const TriangleMesh& t) {
+    double sum = 0.0;
+    for (const auto& tri : t.triangles)
+      sum += std::abs(norm((t.points[tri[0]] + t.points[tri[1]] + t.points[tri[2]]) / 3.0) - 1.0);
+    return sum / static_cast<double>(t.triangles.size());
+  };
+  const double planes = error(toTriangleMesh(clean.mesh, TriangulationMode::FaceFan, nullptr, {}, clean.facePoints()));
+  const double surface = error(toTriangleMesh(clean.mesh, TriangulationMode::FaceFan, nullptr, {}, FacePoints::OnSurface));
+  EXPECT_LT(planes, 0.8 * surface);
+  const ReconstructionResult noisy = reconstructSurface(noisySphere(20000, 1.0, 0.012, 7), p);
+  EXPECT_GT(noisy.neighbors, 1);
+  EXPECT_EQ(noisy.facePoints(), FacePoints::OnSurface);
+}

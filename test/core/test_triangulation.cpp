@@ -1,4 +1,5 @@
 #include "support/fixtures.h"
+#include "test_meshes.h"
 
 #include <pcl_simplex/core/builders.h>
 #include <pcl_simplex/core/geometry.h>
@@ -49,6 +50,109 @@ TEST(Triangulation, FacePointsLieNearTheSphere)
     worst_centroid = std::max(worst_centroid, std::abs(norm(faceCentroid(m, f)) - R));
   }
   EXPECT_LT(worst_point, 0.5 * worst_centroid); // the quadric point beats the flat centroid
+}
+
+namespace {
+
+/** Mean signed and absolute |x| - R over points spread on every triangle of t (barycentric grid). */
+std::pair<double, double>
+radialError(const TriangleMesh& t, double R)
+{
+  double sum = 0.0, sum_abs = 0.0;
+  std::size_t n = 0;
+  for (const auto& tri : t.triangles)
+    for (int i = 0; i <= 4; ++i)
+      for (int j = 0; i + j <= 4; ++j) {
+        const double a = i / 4.0, b = j / 4.0;
+        const Vec3 x = (1.0 - a - b) * t.points[tri[0]] + a * t.points[tri[1]] + b * t.points[tri[2]];
+        const double e = norm(x) - R;
+        sum += e;
+        sum_abs += std::abs(e);
+        ++n;
+      }
+  return {sum / static_cast<double>(n), sum_abs / static_cast<double>(n)};
+}
+
+} // namespace
+
+TEST(Triangulation, TangentPlanesPointsLieAsFarOutsideTheSphereAsTheChordsSagInside)
+{
+  // Vertices on the sphere: the face's centroid sags h = R - |centroid| below it, and the vertices'
+  // tangent planes meet about h above it (R t^2 / 2 either way for vertices at angle t from the
+  // face's axis). The fans' triangles then lie outside on the whole, those of the surface points
+  // inside, by comparable amounts.
+  const double R = 3.0;
+  const SimplexMesh m = geodesicSphere(5, R);
+  double ratio = 0.0;
+  for (FaceId f : m.faces()) {
+    const double h = R - norm(faceCentroid(m, f));
+    ASSERT_GT(h, 0.0);
+    const double out = norm(tangentPlanesPoint(m, f)) - R;
+    EXPECT_GT(out, 0.5 * h) << "face " << f.idx();
+    EXPECT_LT(out, 1.5 * h) << "face " << f.idx();
+    ratio += out / h / static_cast<double>(m.numFaces());
+  }
+  EXPECT_NEAR(ratio, 1.0, 0.25);
+  const auto [surface_mean, surface_abs] = radialError(toTriangleMesh(m, TriangulationMode::FaceFan), R);
+  const TriangleMesh planes = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, {}, FacePoints::TangentPlanes);
+  const auto [planes_mean, planes_abs] = radialError(planes, R);
+  EXPECT_LT(surface_mean, 0.0);
+  EXPECT_GT(planes_mean, 0.0);
+  EXPECT_LT(planes_abs, 2.0 * surface_abs);
+  EXPECT_GT(planes_abs, 0.5 * surface_abs);
+  EXPECT_TRUE(checkTriangleMesh(planes).isClosedManifold());
+}
+
+TEST(Triangulation, TangentPlanesPointKeepsTheSurfacePointWhereThePlanesMeetFarOff)
+{
+  // A bumpy sphere: where a face's planes meet within a quarter of its radius of the surface point
+  // without turning a fan triangle, that is the point; elsewhere the surface point is kept.
+  SimplexMesh m = geodesicSphere(4, 1.0);
+  const double edge = meanEdgeLength(m);
+  for (VertexId v : m.vertices()) {
+    Vec3& p = m.positions()[v.idx()];
+    p = p + 0.3 * edge * (test::unitRandom(3, static_cast<int>(v.idx())) - 0.5) * normalized(p);
+  }
+  int planes = 0, kept = 0;
+  for (FaceId f : m.faces()) {
+    const Vec3 s = facePoint(m, f);
+    const Vec3 t = tangentPlanesPoint(m, f);
+    if (t == s) {
+      ++kept;
+      continue;
+    }
+    ++planes;
+    const Vec3 c = faceCentroid(m, f);
+    double radius = 0.0;
+    for (DartId d : m.faceCycle(f))
+      radius += norm(m.position(SimplexMesh::vertexOf(d)) - c) / m.faceDegree(f);
+    EXPECT_LE(norm(t - s), kTangentPlanesMaxShift * radius + 1e-12) << "face " << f.idx();
+    for (DartId d : m.faceCycle(f)) {
+      const Vec3& a = m.position(SimplexMesh::vertexOf(d));
+      const Vec3& b = m.position(SimplexMesh::vertexOf(m.faceNext(d)));
+      const Vec3 ns = cross(a - s, b - s), nt = cross(a - t, b - t);
+      EXPECT_GE(dot(ns, nt), kTangentPlanesMinCos * norm(ns) * norm(nt) - 1e-12) << "face " << f.idx();
+    }
+  }
+  EXPECT_GT(planes, 0);
+  EXPECT_GT(kept, 0);
+}
+
+TEST(Triangulation, FacesFlaggedOnSurfaceKeepTheSurfacePoint)
+{
+  SimplexMesh m = geodesicSphere(4, 2.0);
+  FaceProperty<std::uint8_t> flag = m.faceProperty<std::uint8_t>(kOnSurfaceFacesProperty, 0);
+  const FaceId flagged = *m.faces().begin();
+  flag[flagged] = 1;
+  const TriangleMesh t = toTriangleMesh(m, TriangulationMode::FaceFan, nullptr, {}, FacePoints::TangentPlanes);
+  std::size_t k = m.numVertices(); // the face points follow the vertices, in face order
+  for (FaceId f : m.faces()) {
+    const Vec3 expected = f == flagged ? facePoint(m, f) : tangentPlanesPoint(m, f);
+    EXPECT_EQ(t.points[k], expected) << "face " << f.idx();
+    ++k;
+  }
+  // The flag means nothing to the other modes.
+  EXPECT_EQ(toTriangleMesh(m).points, toTriangleMesh(geodesicSphere(4, 2.0)).points);
 }
 
 TEST(Triangulation, OpenMeshLeavesItsHolesOpen)

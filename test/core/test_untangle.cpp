@@ -71,6 +71,50 @@ TEST(Untangle, SmoothsAPatchPushedThroughTheOtherSideBack)
   }
 }
 
+TEST(Untangle, WithTangentPlanesPointsFlagsOnlyCrossingFacesThenSmooths)
+{
+  // The same dent with the tangent planes' face points: the faces of crossing triangles get the
+  // surface point first (flagged for the output), then the smoothing removes what crosses still.
+  SimplexMesh m = geodesicSphere(8, 1.0);
+  const BvhIntersectionFinder bvh;
+  for (VertexId v : m.vertices()) {
+    Vec3& p = m.positions()[v.idx()];
+    if (p.z > 0.9)
+      p.z -= 1.95;
+  }
+  const std::vector<Vec3> start = m.positions();
+  const auto crossing = [&](const SimplexMesh& mesh) {
+    const std::vector<std::uint8_t> flags =
+        bvh.intersectingTriangles(toTriangleMesh(mesh, TriangulationMode::FaceFan, nullptr, {}, FacePoints::TangentPlanes));
+    return static_cast<std::size_t>(std::count(flags.begin(), flags.end(), 1));
+  };
+  const std::size_t before = crossing(m);
+  ASSERT_GT(before, 0u);
+  UntangleParams params;
+  params.passes = 20;
+  params.face_points = FacePoints::TangentPlanes;
+  const UntangleReport r = untangle(m, bvh, params);
+  EXPECT_EQ(r.initial_triangles, before);
+  EXPECT_EQ(r.final_triangles, 0u);
+  EXPECT_EQ(crossing(m), 0u); // the output triangulation honours the flags
+  EXPECT_TRUE(validate(m).ok());
+  const FaceProperty<std::uint8_t> flag = m.getFaceProperty<std::uint8_t>(kOnSurfaceFacesProperty);
+  ASSERT_TRUE(flag);
+  std::size_t flagged = 0;
+  for (FaceId f : m.faces()) {
+    if (flag[f] == 0)
+      continue;
+    ++flagged;
+    // Only faces of the dent (pushed down to z < -0.95) or of the south cap it pokes through cross.
+    bool low = false;
+    for (DartId d : m.faceCycle(f))
+      low = low || start[SimplexMesh::vertexOf(d).idx()].z < -0.7;
+    EXPECT_TRUE(low) << "face " << f.idx();
+  }
+  EXPECT_EQ(flagged, r.on_surface_faces);
+  EXPECT_GT(flagged, 0u);
+}
+
 namespace {
 
 /** Searches the whole mesh every time (the interface's default for the candidate search). */

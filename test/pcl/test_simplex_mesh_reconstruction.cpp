@@ -155,14 +155,18 @@ TEST(SimplexMeshReconstruction, NoisyDataIsAveragedOverMoreNeighbours)
     p.y += g(rng);
     p.z += g(rng);
   }
-  auto meanRadialError = [R](const pcl::PolygonMesh& mesh) {
+  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
+  // Over the simplex vertices, the output's first ones (the fans' face points follow): the points
+  // the attraction places (a clean fit's face points lie where the tangent planes meet, off the
+  // sphere by design, triangulation.h).
+  auto meanRadialError = [R, &s](const pcl::PolygonMesh& mesh) {
     double sum = 0.0;
     const auto v = verticesOf(mesh);
-    for (const auto& p : v)
-      sum += std::abs(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - R);
-    return sum / static_cast<double>(std::max<std::size_t>(1, v.size()));
+    const std::size_t n = std::min(v.size(), s.getResult().mesh.numVertices());
+    for (std::size_t i = 0; i < n; ++i)
+      sum += std::abs(std::sqrt(v[i].x * v[i].x + v[i].y * v[i].y + v[i].z * v[i].z) - R);
+    return sum / static_cast<double>(std::max<std::size_t>(1, n));
   };
-  pcl::SimplexMeshReconstruction<pcl::PointXYZ> s;
   fastParameters(s);
   EXPECT_EQ(s.getNeighbors(), 0); // chosen from the data by default
   s.setInputCloud(clean);

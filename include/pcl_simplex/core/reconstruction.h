@@ -302,9 +302,13 @@ struct ReconstructionResult
     *  slide sideways either, so the asked-for sheet start of a scan whose rays do not meet at the
     *  viewpoint (a cylindrical scanner's) fits more closely without it. */
   bool along_rays = false;
-  /** \brief The face points the output's triangles must use (toTriangleMesh()): Centroid for a sheet
-    *  fitted along the rays (along_rays), whose crossings were removed for those. */
-  FacePoints facePoints() const { return along_rays ? FacePoints::Centroid : FacePoints::OnSurface; }
+  /** \brief The face points the output's triangles must use (toTriangleMesh()), those the fit's
+    *  crossings were removed for: Centroid for a sheet fitted along the rays (along_rays);
+    *  TangentPlanes when the vertices were attracted to single points (neighbors 1: the data taken
+    *  as samples of the surface, so the vertices' tangent planes follow it), else OnSurface. */
+  FacePoints face_points = FacePoints::OnSurface;
+  /** \brief face_points. */
+  FacePoints facePoints() const { return face_points; }
   /** \brief When an envelope was asked for: what buildEnvelope() reported (mesh moved out). */
   Envelope envelope;
   /** \brief Wall-clock seconds of each stage, in the order they ran. */

@@ -9,6 +9,9 @@
  * patch by umbrella smoothing (each released vertex moves halfway to the centroid of its three
  * neighbours, Jacobi iterations) while every other vertex stays where the fit put it. It repeats
  * with one more ring per pass until no triangle crosses another or the passes run out.
+ * With FacePoints::TangentPlanes it first gives the faces of crossing triangles the point on the
+ * smooth surface instead (kOnSurfaceFacesProperty), a few rounds while that removes crossings: at
+ * a crease the tangent planes' points of neighbouring faces can cross with no vertex out of place.
  * Connectivity never changes.
  *
  * The search for crossing triangles sits behind IntersectionFinder; the core's BVH-based one is
@@ -20,6 +23,7 @@
 
 #include <pcl_simplex/core/simplex_mesh.h>
 #include <pcl_simplex/core/triangle_mesh.h>
+#include <pcl_simplex/core/triangulation.h>
 
 #include <cstdint>
 #include <vector>
@@ -55,6 +59,9 @@ struct UntangleParams
     * vertices along the rays from this point only, and the crossings are those of the triangles
     * with FacePoints::Centroid, which the output then uses. */
   std::optional<Vec3> ray_origin;
+  /** The face points of the triangles whose crossings are removed (the output's,
+    * ReconstructionResult::facePoints()); FacePoints::Centroid whenever ray_origin is set. */
+  FacePoints face_points = FacePoints::OnSurface;
 };
 
 /** \brief What untangle() did. */
@@ -62,6 +69,7 @@ struct UntangleReport
 {
   std::size_t initial_triangles = 0; ///< crossing triangles before the first pass
   std::size_t final_triangles = 0;   ///< crossing triangles after the last pass
+  std::size_t on_surface_faces = 0;  ///< faces given the surface point (FacePoints::TangentPlanes)
   int passes = 0;                    ///< relaxation passes run
 };
 
