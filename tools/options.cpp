@@ -68,7 +68,7 @@ expectedValue(Range range, bool integer)
     phrase = std::string(integer ? "an integer " : "a number ") +
              (bounds[0] == '[' || bounds[0] == '(' ? "in " : "") + bounds;
   }
-  return zero_off ? "0 (off) or " + phrase : phrase;
+  return zero_off ? "0 (" + std::string(range.zero_means) + ") or " + phrase : phrase;
 }
 
 /** Parse one number of an option; integer: whole-word integer. error names the option and word. */
@@ -151,10 +151,11 @@ Range::above(double lo)
 }
 
 Range
-Range::orZero() const
+Range::orZero(const char* means) const
 {
   Range r = *this;
   r.zero_off = true;
+  r.zero_means = means;
   return r;
 }
 
@@ -195,7 +196,7 @@ Range::text(bool integer) const
     t = (max_open ? "< " : "<= ") + formatNumber(max);
   else
     t = "any finite value";
-  return zero_off ? "0 (off) or " + t : t;
+  return zero_off ? "0 (" + std::string(zero_means) + ") or " + t : t;
 }
 
 OptionTable::OptionTable(std::string usage, std::string description)

@@ -40,7 +40,8 @@ struct Range
   double max = std::numeric_limits<double>::infinity();
   bool min_open = false;
   bool max_open = false;
-  bool zero_off = false; ///< 0 is accepted too and means "off"
+  bool zero_off = false; ///< 0 is accepted too and means zero_means
+  const char* zero_means = "off"; ///< what 0 stands for in the help and the errors
 
   /** \brief [lo, hi] */
   static Range closed(double lo, double hi);
@@ -52,8 +53,8 @@ struct Range
   static Range atLeast(double lo);
   /** \brief (lo, +inf) */
   static Range above(double lo);
-  /** \brief This range, and 0 meaning "off". */
-  Range orZero() const;
+  /** \brief This range, and 0 meaning "off" (or what `means` says, e.g. "from the data"). */
+  Range orZero(const char* means = "off") const;
 
   bool contains(double value) const;
   /** \brief "[0.1, 1]", "(0, 1]", ">= 1", "20 to 5000000" (integer), "0 (off) or (1, 1e+06]". */

@@ -69,9 +69,10 @@ makeOptions(Settings& s)
                 "Fits a closed 2-simplex mesh to the points (Delingette 1994). Normals are not needed.");
   t.integer("-vertices", p.approach.initial_vertices, Range::closed(20, 5000000), "N",
             "vertices of the initial sphere: 20 n^2 with n = round(sqrt(N / 20))")
-    .integer("-max_vertices", p.max_vertices, Range::closed(20, 50000000), "N",
+    .integer("-max_vertices", p.max_vertices, Range::closed(20, 50000000).orZero("from the data"), "N",
              "upper bound on the output vertices (and never more than the points): uniform 4x levels,\n"
-             "then adaptive refinement; at least the initial mesh's vertices")
+             "then adaptive refinement; at least the initial mesh's vertices. 0: 20,000, up to 40,000 on\n"
+             "a clean sample of a curved surface (noise ratio 0.05 or more with -neighbors 1)")
     .integer("-iterations", p.dynamics.iterations, Range::closed(1, 1000000), "N", "iteration cap of each deformation run")
     .real("-alpha", p.dynamics.alpha, Range::openLow(0, 1), "A", "internal-force gain")
     .real("-beta", p.dynamics.beta, Range::closed(0, 1), "B", "external-force gain")
@@ -388,7 +389,10 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   TicToc tt;
   tt.tic();
   print_highlight("Reconstructing ");
-  print_info("(up to %d vertices)\n", p.max_vertices);
+  if (p.max_vertices > 0)
+    print_info("(up to %d vertices)\n", p.max_vertices);
+  else
+    print_info("(vertex budget from the data)\n");
   pcl::PolygonMesh mesh;
   simplex.reconstruct(mesh);
   if (drew)
@@ -573,7 +577,7 @@ main(int argc, char** argv)
       print_error("Cannot start from %s: %s\n", s.init.c_str(), e.what());
       return kExitError;
     }
-    if (initial_mesh.numVertices() > static_cast<std::size_t>(p.max_vertices)) {
+    if (p.max_vertices > 0 && initial_mesh.numVertices() > static_cast<std::size_t>(p.max_vertices)) {
       print_error("-init %s: its %zu triangles give a simplex mesh of %zu vertices, more than -max_vertices %d "
                   "(raise -max_vertices or start from a coarser mesh)\n",
                   s.init.c_str(), init_mesh.polygons.size(), initial_mesh.numVertices(), p.max_vertices);
@@ -582,7 +586,7 @@ main(int argc, char** argv)
     if (table.given("-vertices"))
       print_warn("-vertices is ignored with -init (the initial mesh is %s)\n", s.init.c_str());
   }
-  else if (pcl_simplex::sphereVertexCount(p.approach.initial_vertices) > p.max_vertices) {
+  else if (p.max_vertices > 0 && pcl_simplex::sphereVertexCount(p.approach.initial_vertices) > p.max_vertices) {
     const long n = std::lround(std::sqrt(pcl_simplex::sphereVertexCount(p.approach.initial_vertices) / 20.0));
     const long largest = static_cast<long>(std::floor(std::sqrt(p.max_vertices / 20.0))); // >= 1: max >= 20
     print_error("-vertices %d gives an initial sphere of %ld vertices (20 x %ld^2), more than -max_vertices %d "

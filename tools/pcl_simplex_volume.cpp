@@ -184,7 +184,8 @@ const std::vector<Option> kOptions = {
           [](Settings& s) -> std::size_t& { return s.volume.point_stride; }),
   integer("-vertices", "N", "vertices of the initial sphere (rounded to 20 n^2)",
           [](Settings& s) -> int& { return s.fit.approach.initial_vertices; }),
-  integer("-max_vertices", "N", "upper bound on the output's simplex vertices: uniform 4x levels, then adaptive refinement",
+  integer("-max_vertices", "N",
+          "upper bound on the output's simplex vertices: uniform 4x levels, then adaptive refinement; 0: 20,000",
           [](Settings& s) -> int& { return s.fit.max_vertices; }),
   integer("-iterations", "N", "iteration cap of each deformation run", [](Settings& s) -> int& { return s.fit.dynamics.iterations; }),
   real("-alpha", "A", "internal-force gain in (0,1]", [](Settings& s) -> double& { return s.fit.dynamics.alpha; }),
@@ -361,7 +362,7 @@ main(int argc, char** argv)
     };
   print_highlight("Fitting ");
   print_info("the %s at %g (up to %d vertices)\n", s.edge ? "edges near the iso-surface" : "iso-surface", s.volume.iso,
-             s.fit.max_vertices);
+             s.fit.max_vertices > 0 ? s.fit.max_vertices : pcl_simplex::kBaseVertices);
   pcl_simplex::VolumeReconstructionResult r;
   const std::clock_t cpu_start = std::clock();
   try {

@@ -79,7 +79,8 @@ public:
   /** \brief Vertices of the initial geodesic sphere, rounded to 20 n^2 (default 500). */
   inline void setInitialVertices(int n) { params_.approach.initial_vertices = n; }
   inline int getInitialVertices() const { return params_.approach.initial_vertices; }
-  /** \brief Upper bound on the simplex vertex count (default 20000). */
+  /** \brief Upper bound on the simplex vertex count (default 0), 0 choosing it from the data
+    *  (pcl_simplex::maxVerticesForData(): 20,000, up to 40,000 on clean samples of curved surfaces). */
   inline void setMaxVertices(int n) { params_.max_vertices = n; }
   inline int getMaxVertices() const { return params_.max_vertices; }
   /** \brief Iteration cap of each deformation run (default 200). */

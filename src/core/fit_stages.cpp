@@ -104,7 +104,7 @@ FitContext::FitContext(SimplexMesh& m, const FitData& d, const ReconstructionPar
 : mesh(m), data(d), params(p), progress(cb), tuner(t)
 {
   // The mesh never gets more vertices than the data has points.
-  budget = std::max(mesh.numVertices(), std::min(static_cast<std::size_t>(params.max_vertices), data.points.size()));
+  budget = std::max(mesh.numVertices(), std::min(static_cast<std::size_t>(data.max_vertices), data.points.size()));
   // Uniform 4x levels while they stay within half the budget: at least half of it goes to adaptive
   // refinement, where the fit needs it. Without refinement the whole budget goes to uniform levels.
   const std::size_t uniform_budget = budget / (params.refinement.threshold > 0.0 ? 2 : 1);
@@ -205,12 +205,13 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
   data.neighbors = std::max(1, k);
   result.neighbors = data.neighbors;
+  data.max_vertices = params.max_vertices > 0 ? params.max_vertices : maxVerticesForData(result.noise_ratio, data.neighbors);
   data.diagonal = computeBounds(data.points).diagonal();
   if (!(data.diagonal > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");
   data.spacing = detail::medianPointSpacing(data.points, index, kSpacingSamples, threads);
   data.pull_subset =
-      pullSubset(data.points, std::max(kPullMinPoints, static_cast<std::size_t>(params.max_vertices) * kPullPointsPerVertex));
+      pullSubset(data.points, std::max(kPullMinPoints, static_cast<std::size_t>(data.max_vertices) * kPullPointsPerVertex));
   report("noise and spacing estimated");
   return data;
 }

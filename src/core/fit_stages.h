@@ -24,6 +24,8 @@ struct FitData
   double diagonal = 0.0;                       ///< bounding-box diagonal of points
   double spacing = 0.0;                        ///< median nearest-neighbour distance
   int neighbors = 1;                           ///< k of the target estimate
+  /** ReconstructionParams::max_vertices, or maxVerticesForData() when that is 0. */
+  int max_vertices = kBaseVertices;
   /** The points of the data-to-mesh pull: the subset, or all points. The pull averages each
     * vertex's points, and its cost per step grows with their number, not the mesh's. */
   const std::vector<Vec3>& pullPoints() const { return pull_subset.empty() ? points : pull_subset; }

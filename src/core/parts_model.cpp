@@ -267,6 +267,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
 
   // 1. Each part on its own, closed, from a sphere.
   const int sphere = sphereVertexCount(params.part.approach.initial_vertices);
+  const int whole_max = params.whole.max_vertices > 0 ? params.whole.max_vertices : kBaseVertices;
   std::vector<std::uint32_t> part_of_vertex; // part of each vertex slot of result.parts
   std::vector<double> spacing;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -274,7 +275,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
     p.approach.start = InitialShape::Sphere;
     p.cleanup.open_missing = 0.0;
     const double fraction = static_cast<double>(parts[i].indices.size()) / static_cast<double>(assigned);
-    p.max_vertices = std::max(2 * sphere, static_cast<int>(fraction * params.parts_budget * params.whole.max_vertices));
+    p.max_vertices = std::max(2 * sphere, static_cast<int>(fraction * params.parts_budget * whole_max));
     share = 0.5 * fraction;
     ReconstructionResult fit = reconstructSurface(part_points[i], p, fit_inputs);
     done_before += share;
@@ -412,7 +413,8 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
 
   // 4. The whole, from the joined mesh.
   ReconstructionParams whole = params.whole;
-  whole.max_vertices = std::max(whole.max_vertices, static_cast<int>(joined.numVertices()));
+  if (whole.max_vertices > 0) // 0: from the data, and at least the joined mesh
+    whole.max_vertices = std::max(whole.max_vertices, static_cast<int>(joined.numVertices()));
   ReconstructionInputs whole_inputs = fit_inputs;
   whole_inputs.initial = &joined;
   done_before = 0.5;

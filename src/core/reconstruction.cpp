@@ -32,10 +32,20 @@ requireIntInRange(int value, int lo, int hi, const char* name)
 
 } // namespace
 
+int
+maxVerticesForData(double noise_ratio, int neighbors)
+{
+  if (neighbors != 1 || !(noise_ratio > 0.0))
+    return kBaseVertices;
+  const double curved = std::min(1.0, noise_ratio / kCurvedSampleRatio);
+  return static_cast<int>(std::lround(kBaseVertices * (1.0 + curved)));
+}
+
 void
 ReconstructionParams::validate() const
 {
-  requireIntInRange(max_vertices, 20, 50000000, "max vertices");
+  if (max_vertices != 0)
+    requireIntInRange(max_vertices, 20, 50000000, "max vertices (0 = from the data)");
   requireInRange(data.outlier_factor, 0.0, 1e6, false, "outlier factor");
   if (data.outlier_factor != 0.0)
     checkIsolatedPointParameters(8, data.outlier_factor);
@@ -108,7 +118,7 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
 {
   if (inputs.initial != nullptr)
     return *inputs.initial;
-  const std::size_t budget = std::min(static_cast<std::size_t>(params.max_vertices), data.points.size());
+  const std::size_t budget = std::min(static_cast<std::size_t>(data.max_vertices), data.points.size());
   auto plane = [&]() {
     result.start = InitialShape::Plane;
     return planeOverPoints(data.points, static_cast<int>(std::max<std::size_t>(20, budget / 4)));
@@ -127,10 +137,10 @@ initialMesh(const detail::FitData& data, const ReconstructionParams& params, con
     return sheet();
   if (params.approach.start == InitialShape::Envelope) {
     EnvelopeParams ep = params.approach.envelope;
-    ep.vertices = std::max(20, std::min(ep.vertices, params.max_vertices / 2));
+    ep.vertices = std::max(20, std::min(ep.vertices, data.max_vertices / 2));
     ep.threads = threads;
     result.envelope = buildEnvelope(data.points, data.spacing, ep);
-    if (result.envelope.ok && result.envelope.mesh.numVertices() <= static_cast<std::size_t>(params.max_vertices)) {
+    if (result.envelope.ok && result.envelope.mesh.numVertices() <= static_cast<std::size_t>(data.max_vertices)) {
       result.start = InitialShape::Envelope;
       SimplexMesh mesh = std::move(result.envelope.mesh);
       result.envelope.mesh = SimplexMesh();
@@ -182,10 +192,12 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
   if (!(bounds.diagonal() > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");
   // max_vertices is an upper bound on the result, which never has fewer vertices than its start.
-  if (inputs.initial != nullptr && inputs.initial->numVertices() > static_cast<std::size_t>(params.max_vertices))
+  if (params.max_vertices > 0 && inputs.initial != nullptr &&
+      inputs.initial->numVertices() > static_cast<std::size_t>(params.max_vertices))
     throw InvalidInputError("the initial mesh has " + std::to_string(inputs.initial->numVertices()) +
                             " vertices, above max vertices = " + std::to_string(params.max_vertices));
-  if (inputs.initial == nullptr && sphereVertexCount(params.approach.initial_vertices) > params.max_vertices)
+  if (params.max_vertices > 0 && inputs.initial == nullptr &&
+      sphereVertexCount(params.approach.initial_vertices) > params.max_vertices)
     throw InvalidInputError("initial vertices = " + std::to_string(params.approach.initial_vertices) +
                             " gives a sphere of " + std::to_string(sphereVertexCount(params.approach.initial_vertices)) +
                             " vertices, above max vertices = " + std::to_string(params.max_vertices));

@@ -141,3 +141,35 @@ TEST(Noise, CleanSamplesPutTheFacePointsOnTheTangentPlanesNoisyOnesOnTheSurface)
   EXPECT_GT(noisy.neighbors, 1);
   EXPECT_EQ(noisy.facePoints(), FacePoints::OnSurface);
 }
+
+TEST(Noise, VertexBudgetFromTheData)
+{
+  // The rule: kBaseVertices, up to twice that for a clean sample (closest point) by its ratio.
+  EXPECT_EQ(maxVerticesForData(0.0, 1), kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(0.5 * kCurvedSampleRatio, 1), kBaseVertices + kBaseVertices / 2);
+  EXPECT_EQ(maxVerticesForData(kCurvedSampleRatio, 1), 2 * kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(0.12, 1), 2 * kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(0.12, 4), kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(std::nan(""), 1), kBaseVertices);
+
+  // The fit applies it when max_vertices is 0, and never beyond the points; a bound given stays.
+  // (Cancelled at the first step: the budget is set by then.)
+  ReconstructionInputs inputs;
+  inputs.progress = [](const ProgressInfo& info) { return info.stage == 0; };
+  ReconstructionParams p;
+  EXPECT_EQ(p.max_vertices, 0);
+  const std::vector<Vec3> clean = noisySphere(30000, 1.0, 0.0, 8);
+  const ReconstructionResult a = reconstructSurface(clean, p, inputs);
+  ASSERT_EQ(a.neighbors, 1);
+  EXPECT_GT(a.noise_ratio, 0.0);
+  const std::size_t expected = std::min<std::size_t>(30000, maxVerticesForData(a.noise_ratio, 1));
+  EXPECT_EQ(a.vertex_budget, expected);
+  EXPECT_GT(a.vertex_budget, static_cast<std::size_t>(kBaseVertices));
+  const ReconstructionResult b = reconstructSurface(noisySphere(30000, 1.0, 0.012, 9), p, inputs);
+  EXPECT_GT(b.neighbors, 1);
+  EXPECT_EQ(b.vertex_budget, static_cast<std::size_t>(kBaseVertices));
+  p.max_vertices = 5000;
+  EXPECT_EQ(reconstructSurface(clean, p, inputs).vertex_budget, 5000u);
+  p.max_vertices = 10; // 0 or 20 to 5e7
+  EXPECT_THROW(reconstructSurface(clean, p, inputs), InvalidInputError);
+}

@@ -75,15 +75,16 @@ struct Junction
 struct PartsParams
 {
   /** \brief The fit of each part. Its max_vertices is replaced by the part's share of
-    *  parts_budget x whole.max_vertices (its share of the points), at least twice the initial sphere; it starts
+    *  parts_budget x whole.max_vertices (kBaseVertices when that is 0; its share of the points), at
+    *  least twice the initial sphere; it starts
     *  from a sphere and stays closed (cleanup.open_missing 0) whatever is set here (see the file
     *  documentation). */
   ReconstructionParams part;
   /** \brief Share of whole.max_vertices the parts' fits divide among themselves by their points,
     *  (0, 1]; the rest is left to the whole fit's adaptive refinement. */
   double parts_budget = 0.5;
-  /** \brief The last fit, on all the points, from the joined mesh (its max_vertices is raised to the
-    *  joined mesh's vertex count when below it). */
+  /** \brief The last fit, on all the points, from the joined mesh (a max_vertices given is raised to
+    *  the joined mesh's vertex count when below it; 0 chooses it from the data, reconstruction.h). */
   ReconstructionParams whole;
   /** \brief Two parts meet where their points come within contact_distance x their median point
     *  spacing (partContacts()), (0, 100]: across a cut, neighbours are one spacing apart. */

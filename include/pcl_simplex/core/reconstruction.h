@@ -176,15 +176,35 @@ struct CleanupParams
   double void_ratio = 5.0 / 3.0;
 };
 
+/** \brief The vertex budget of a fit on data that gives the mean of several points (noisy data, or
+  * k given by the caller) or a flat sample: enough for a scanned object's detail at the scanners'
+  * noise, and what the fit's time was measured against (README). */
+inline constexpr int kBaseVertices = 20000;
+/** \brief The noise ratio at and above which a clean sample (attraction to the closest point) gets
+  * twice kBaseVertices: half that of a clean sample of a smooth surface (noise.h). */
+inline constexpr double kCurvedSampleRatio = 0.05;
+
+/** \brief The vertex budget of ReconstructionParams::max_vertices = 0: kBaseVertices x (1 + c), with
+  * c = min(1, noise_ratio / kCurvedSampleRatio) when the attraction takes the closest point
+  * (neighbors = 1) and 0 otherwise. A clean sample's ratio measures how far the surface bends between
+  * its points (its curvature times the spacing, noise.h): where it bends at the sampling's scale
+  * every point is detail and the mesh needs vertices near the points' density to follow it (the
+  * face points then lie on the vertices' tangent planes, FacePoints::TangentPlanes); a flat sample
+  * (ratio near 0, the faces of a machined part) or a denser one fits with fewer; noise sets a floor
+  * that more vertices do not lower. */
+int maxVerticesForData(double noise_ratio, int neighbors);
+
 /** \brief Parameters of reconstructSurface(), one struct per stage. */
 struct ReconstructionParams
 {
-  /** \brief Upper bound on the vertex count of the result, 20 to 5e7: uniform levels while 4 V <=
-    *  max_vertices / 2 (max_vertices when refinement is off; an open initial mesh has no uniform
-    *  levels, and a plane patch starts with max_vertices / 4), then adaptive refinement up to it.
-    *  Also never above the number of data points: beyond that, vertices have no data of their own
-    *  and crumple between the samples. The initial mesh must not exceed it. */
-  int max_vertices = 20000;
+  /** \brief Upper bound on the vertex count of the result, 20 to 5e7, or 0 (the default) for
+    *  maxVerticesForData() of the data's noise ratio: uniform levels while 4 V <= max_vertices / 2
+    *  (max_vertices when refinement is off; an open initial mesh has no uniform levels, and a plane
+    *  patch starts with max_vertices / 4), then adaptive refinement up to it. Also never above the
+    *  number of data points: beyond that, vertices have no data of their own and crumple between
+    *  the samples. An initial mesh must not exceed a bound given here (with 0 the budget grows to
+    *  hold it). */
+  int max_vertices = 0;
   DataParams data;
   DynamicsParams dynamics;
   ApproachParams approach;
@@ -281,7 +301,8 @@ struct ReconstructionResult
   std::size_t coarsened_vertices = 0; ///< vertices removed by coarsening at the budget
   int coarsening_cycles = 0;     ///< coarsening cycles done
   bool cancelled = false;
-  std::size_t vertex_budget = 0; ///< min(max_vertices, data points), at least the initial vertex count
+  /** min(max_vertices or maxVerticesForData(), data points), at least the initial vertex count */
+  std::size_t vertex_budget = 0;
   double mean_distance = 0;  ///< mean vertex-to-target distance at the last iteration (absolute units)
   double max_distance = 0;
   double point_spacing = 0;  ///< median nearest-neighbour distance of the data (absolute units)
