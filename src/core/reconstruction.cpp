@@ -216,13 +216,19 @@ reconstructSurface(const std::vector<Vec3>& input_points, const ReconstructionPa
     clock = now;
   };
   bool cancelled = false;
-  const detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads, fit_start, &cancelled);
+  detail::FitData data = detail::prepareData(input_points, params, inputs, result, threads, fit_start, &cancelled);
   lap("data");
   if (cancelled) {
     result.cancelled = true;
     return result;
   }
   result.mesh = initialMesh(data, params, inputs, result, threads);
+  // A sheet fitted along the rays cannot slide sideways: refined toward one vertex per point it
+  // crumples between the samples and crosses itself (the Cyberware face's 26,460 points from
+  // 21,700 vertices on), so its refinement keeps the base budget (its start, laid out for the
+  // budget from the data, stays as it is).
+  if (result.along_rays && params.max_vertices == 0)
+    data.max_vertices = std::min(data.max_vertices, kBaseVertices);
   if (!detail::reportStartup(inputs, fit_start, "initial mesh built")) {
     result.mesh = SimplexMesh();
     result.cancelled = true;

@@ -123,6 +123,28 @@ TEST(AlongRays, CentroidFacePointsAreTheMeansOfTheFacesVertices)
   EXPECT_EQ(k, t.points.size());
 }
 
+TEST(AlongRays, ASheetFittedAlongTheRaysKeepsTheBaseBudget)
+{
+  // A pinhole view of a sphere's cap, finely sampled (its ratio asks for more than the base
+  // budget): fitted along the rays, the budget from the data is capped at kBaseVertices.
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) {
+      const Vec3 ray = normalized(Vec3{-0.2 + 0.4 * i / 199.0, -0.2 + 0.4 * j / 199.0, 1.0});
+      // The near side of the unit sphere centred 3 along z: |t ray - c| = 1.
+      const double b = 3.0 * ray.z, t = b - std::sqrt(b * b - 8.0);
+      pts.push_back(t * ray);
+    }
+  ReconstructionInputs in;
+  in.pinhole_view = true;
+  in.progress = [](const ProgressInfo& info) { return info.stage == 0; }; // the budget is set by the first step
+  const ReconstructionResult r = reconstructSurface(pts, ReconstructionParams{}, in);
+  ASSERT_TRUE(r.along_rays);
+  ASSERT_EQ(r.neighbors, 1);
+  EXPECT_GT(maxVerticesForData(r.noise_ratio, r.neighbors), kBaseVertices);
+  EXPECT_EQ(r.vertex_budget, static_cast<std::size_t>(kBaseVertices));
+}
+
 TEST(AlongRays, APinholeViewWithADepthStepIsFittedWithoutCrossings)
 {
   // A 160 x 160 range image of the scene (camera at the origin, looking along +z). As a pinhole
