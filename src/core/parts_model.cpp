@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/adaptation.h>
+#include <pcl_simplex/core/bounds.h>
 #include <pcl_simplex/core/builders.h>
 #include <pcl_simplex/core/end_contours.h>
 #include <pcl_simplex/core/errors.h>
@@ -7,9 +8,14 @@
 #include <pcl_simplex/core/topology_cut.h>
 #include <pcl_simplex/core/validation.h>
 
+#include "parallel.h"
 #include "union_find.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <limits>
 
 namespace pcl_simplex {
@@ -191,6 +197,9 @@ partContacts(const std::vector<std::vector<Vec3>>& part_points, const std::vecto
     throw InvalidInputError("partContacts: one index and one spacing per part are needed");
   detail::requireInRange(reach, 0.0, 1e6, true, "contact reach");
   std::vector<PartContact> out;
+  std::vector<Bounds> box(n);
+  for (std::size_t i = 0; i < n; ++i)
+    box[i] = boundingBox(part_points[i]);
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
       const double r = reach * std::max(spacing[a], spacing[b]);
@@ -200,12 +209,16 @@ partContacts(const std::vector<std::vector<Vec3>>& part_points, const std::vecto
       c.a = static_cast<std::uint32_t>(a);
       c.b = static_cast<std::uint32_t>(b);
       Vec3 sum{0, 0, 0}, near{0, 0, 0};
-      for (const auto& [from, to] : {std::pair<std::size_t, std::size_t>{a, b}, {b, a}})
+      for (const auto& [from, to] : {std::pair<std::size_t, std::size_t>{a, b}, {b, a}}) {
+        // Only a point within r of the other part's box can be within r of one of its points.
+        const Vec3 lo = box[to].min - Vec3{r, r, r}, hi = box[to].max + Vec3{r, r, r};
         for (const Vec3& p : part_points[from])
-          if (queries[to]->closest(p, r, near)) {
+          if (p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z &&
+              queries[to]->closest(p, r, near)) {
             sum += p;
             ++c.points;
           }
+      }
       if (c.points < std::max<std::size_t>(1, min_points))
         continue;
       c.centre = sum / static_cast<double>(c.points);
@@ -265,20 +278,77 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
       return inputs.progress(scaled);
     };
 
-  // 1. Each part on its own, closed, from a sphere.
+  // 1. Each part on its own, closed, from a sphere; with several threads, the parts' fits run side
+  //    by side, one thread each, the largest first (a fit on one thread gives what it gives on more).
   const int sphere = sphereVertexCount(params.part.approach.initial_vertices);
   const int whole_max = params.whole.max_vertices > 0 ? params.whole.max_vertices : kBaseVertices;
+  const int workers =
+      static_cast<int>(std::min<std::size_t>(parts.size(), static_cast<std::size_t>(detail::threadCount(params.part.threads))));
+  std::vector<ReconstructionResult> fits(parts.size());
+  {
+    std::vector<std::size_t> order(parts.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+      order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return parts[a].indices.size() > parts[b].indices.size(); });
+    std::mutex mutex;                          // the caller's callback, one report at a time
+    std::vector<double> fraction(parts.size(), 0.0);
+    std::atomic<bool> cancel{false};
+    std::atomic<std::size_t> next{0};
+    std::vector<std::exception_ptr> failed(parts.size());
+    const auto fitPart = [&](std::size_t i) {
+      ReconstructionParams p = params.part;
+      p.approach.start = InitialShape::Sphere;
+      p.cleanup.open_missing = 0.0;
+      if (workers > 1)
+        p.threads = 1;
+      const double part_share = static_cast<double>(parts[i].indices.size()) / static_cast<double>(assigned);
+      p.max_vertices = std::max(2 * sphere, static_cast<int>(part_share * params.parts_budget * whole_max));
+      ReconstructionInputs in = inputs;
+      // Every fit stops at its next report once one is cancelled or has failed.
+      in.progress = [&, i](const ProgressInfo& info) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (cancel)
+          return false;
+        if (!inputs.progress)
+          return true;
+        fraction[i] = info.fraction_done;
+        ProgressInfo scaled = info;
+        scaled.fraction_done = 0.0;
+        for (std::size_t j = 0; j < parts.size(); ++j)
+          scaled.fraction_done +=
+              0.5 * static_cast<double>(parts[j].indices.size()) / static_cast<double>(assigned) * fraction[j];
+        if (!inputs.progress(scaled))
+          cancel = true;
+        return !cancel;
+      };
+      fits[i] = reconstructSurface(part_points[i], p, in);
+        };
+    const auto work = [&]() {
+      for (std::size_t k; (k = next++) < order.size();) {
+        try {
+          fitPart(order[k]);
+        } catch (...) {
+          failed[order[k]] = std::current_exception();
+          cancel = true;
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w)
+      pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool)
+      t.join();
+    for (const std::exception_ptr& e : failed)
+      if (e)
+        std::rethrow_exception(e);
+  }
+  done_before = 0.5;
   std::vector<std::uint32_t> part_of_vertex; // part of each vertex slot of result.parts
   std::vector<double> spacing;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    ReconstructionParams p = params.part;
-    p.approach.start = InitialShape::Sphere;
-    p.cleanup.open_missing = 0.0;
-    const double fraction = static_cast<double>(parts[i].indices.size()) / static_cast<double>(assigned);
-    p.max_vertices = std::max(2 * sphere, static_cast<int>(fraction * params.parts_budget * whole_max));
-    share = 0.5 * fraction;
-    ReconstructionResult fit = reconstructSurface(part_points[i], p, fit_inputs);
-    done_before += share;
+    ReconstructionResult& fit = fits[i];
     const std::vector<std::uint32_t> map = appendMesh(result.parts, fit.mesh);
     part_of_vertex.resize(result.parts.vertexCapacity(), kInvalidIndex);
     for (std::uint32_t m : map)
@@ -287,13 +357,11 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
     result.part_vertices.push_back(fit.mesh.numVertices());
     spacing.push_back(fit.point_spacing);
     fit.mesh = SimplexMesh();
-    const bool cancelled = fit.cancelled;
+    result.cancelled = result.cancelled || fit.cancelled;
     result.part_fits.push_back(std::move(fit));
-    if (cancelled) {
-      result.cancelled = true;
-      return result;
-    }
   }
+  if (result.cancelled)
+    return result;
 
   // 2. Where the parts meet, and the cut zones of each part: its faces with no point of its own
   //    near them.
@@ -323,6 +391,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
       zones.push_back(cutZone(joined, std::move(faces), static_cast<std::uint32_t>(i)));
   }
   result.cut_zones = zones.size();
+
 
   // 3. A spanning forest of the contacts, most points first; each joint's two zones opened, then
   //    connected (openZones() keeps the ids of everything outside the zones it opens).
@@ -420,6 +489,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
   done_before = 0.5;
   share = 0.5;
   result.whole = reconstructSurface(points, whole, whole_inputs);
+
   result.cancelled = result.whole.cancelled;
   return result;
 }

@@ -162,6 +162,28 @@ TEST(PartsModel, JoinsThreeSlabsOfACapsuleIntoOneClosedMesh)
   }
 }
 
+TEST(PartsModel, PartsFittedSideBySideGiveWhatTheyGiveInTurn)
+{
+  // With two threads the parts' fits run side by side, one thread each; in turn (one thread) they
+  // give the same meshes, and a cancelled part stops them all.
+  const std::vector<Vec3> pts = capsulePoints(6000, 1.0, 1.5, 12);
+  const std::vector<Part> parts = {slab(pts, -10.0, -0.8, "bottom"), slab(pts, -0.8, 0.8, "middle"),
+                                   slab(pts, 0.8, 10.0, "top")};
+  PartsParams side_by_side = smallParams(), in_turn = smallParams();
+  side_by_side.part.threads = 2;
+  in_turn.part.threads = 1;
+  const PartsResult a = reconstructFromParts(pts, parts, side_by_side);
+  const PartsResult b = reconstructFromParts(pts, parts, in_turn);
+  EXPECT_EQ(a.parts.positions(), b.parts.positions());
+  EXPECT_EQ(a.part_vertices, b.part_vertices);
+  ReconstructionInputs inputs;
+  int reports = 0;
+  inputs.progress = [&reports](const ProgressInfo&) { return ++reports < 5; };
+  const PartsResult c = reconstructFromParts(pts, parts, side_by_side, inputs);
+  EXPECT_TRUE(c.cancelled);
+  EXPECT_EQ(reports, 5); // no report after the one that cancelled
+}
+
 TEST(PartsModel, OnePartIsAFitOfItsPoints)
 {
   // A single part has no contact: no junction, the whole fit starts from that part's closed mesh.
