@@ -86,13 +86,14 @@ struct FitContext
     * a sheet laid over a single view's directions. */
   std::optional<Vec3> ray_origin;
   /** The output's face points: centroids for a sheet fitted along rays; where the tangent planes meet
-    * when the vertices are attracted to single points (data taken as samples of the surface), else
-    * on the smooth surface through the vertices. */
+    * when the vertices are attracted to single data points (data taken as samples of the surface),
+    * else on the smooth surface through the vertices. */
   FacePoints facePoints() const
   {
     if (ray_origin)
       return FacePoints::Centroid;
-    return data.neighbors == 1 ? FacePoints::TangentPlanes : FacePoints::OnSurface;
+    // Targets found along the normals in an image (normal_line) are no samples of the surface.
+    return data.neighbors == 1 && normal_line == nullptr ? FacePoints::TangentPlanes : FacePoints::OnSurface;
   }
 };
 
