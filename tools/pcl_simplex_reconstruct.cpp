@@ -72,7 +72,7 @@ makeOptions(Settings& s)
     .integer("-max_vertices", p.max_vertices, Range::closed(20, 50000000).orZero("from the data"), "N",
              "upper bound on the output vertices (and never more than the points): uniform 4x levels,\n"
              "then adaptive refinement; at least the initial mesh's vertices. 0: 20,000, up to 40,000 on\n"
-             "a clean sample of a curved surface (noise ratio 0.05 or more with -neighbors 1)")
+             "a clean sample of a curved surface (k = 1, noise ratio x sqrt(points / 50,000) >= 0.05)")
     .integer("-iterations", p.dynamics.iterations, Range::closed(1, 1000000), "N", "iteration cap of each deformation run")
     .real("-alpha", p.dynamics.alpha, Range::openLow(0, 1), "A", "internal-force gain")
     .real("-beta", p.dynamics.beta, Range::closed(0, 1), "B", "external-force gain")

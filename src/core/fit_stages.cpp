@@ -205,7 +205,7 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
   k = static_cast<int>(std::min<std::size_t>({static_cast<std::size_t>(k), data.query->maxNeighbors(), data.points.size()}));
   data.neighbors = std::max(1, k);
   result.neighbors = data.neighbors;
-  data.max_vertices = params.max_vertices > 0 ? params.max_vertices : maxVerticesForData(result.noise_ratio, data.neighbors);
+  data.max_vertices = params.max_vertices > 0 ? params.max_vertices : maxVerticesForData(result.noise_ratio, data.neighbors, data.points.size());
   data.diagonal = computeBounds(data.points).diagonal();
   if (!(data.diagonal > 0.0))
     throw InvalidInputError("the data has zero extent (all points coincide)");

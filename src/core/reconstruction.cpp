@@ -33,11 +33,12 @@ requireIntInRange(int value, int lo, int hi, const char* name)
 } // namespace
 
 int
-maxVerticesForData(double noise_ratio, int neighbors)
+maxVerticesForData(double noise_ratio, int neighbors, std::size_t points)
 {
-  if (neighbors != 1 || !(noise_ratio > 0.0))
+  if (neighbors != 1 || !(noise_ratio > 0.0) || points == 0)
     return kBaseVertices;
-  const double curved = std::min(1.0, noise_ratio / kCurvedSampleRatio);
+  const double scaled = noise_ratio * std::sqrt(static_cast<double>(points) / kCurvedSamplePoints);
+  const double curved = std::min(1.0, scaled / kCurvedSampleRatio);
   return static_cast<int>(std::lround(kBaseVertices * (1.0 + curved)));
 }
 

@@ -141,7 +141,7 @@ TEST(AlongRays, ASheetFittedAlongTheRaysKeepsTheBaseBudget)
   const ReconstructionResult r = reconstructSurface(pts, ReconstructionParams{}, in);
   ASSERT_TRUE(r.along_rays);
   ASSERT_EQ(r.neighbors, 1);
-  EXPECT_GT(maxVerticesForData(r.noise_ratio, r.neighbors), kBaseVertices);
+  EXPECT_GT(maxVerticesForData(r.noise_ratio, r.neighbors, pts.size()), kBaseVertices);
   EXPECT_EQ(r.vertex_budget, static_cast<std::size_t>(kBaseVertices));
 }
 

@@ -144,13 +144,18 @@ TEST(Noise, CleanSamplesPutTheFacePointsOnTheTangentPlanesNoisyOnesOnTheSurface)
 
 TEST(Noise, VertexBudgetFromTheData)
 {
-  // The rule: kBaseVertices, up to twice that for a clean sample (closest point) by its ratio.
-  EXPECT_EQ(maxVerticesForData(0.0, 1), kBaseVertices);
-  EXPECT_EQ(maxVerticesForData(0.5 * kCurvedSampleRatio, 1), kBaseVertices + kBaseVertices / 2);
-  EXPECT_EQ(maxVerticesForData(kCurvedSampleRatio, 1), 2 * kBaseVertices);
-  EXPECT_EQ(maxVerticesForData(0.12, 1), 2 * kBaseVertices);
-  EXPECT_EQ(maxVerticesForData(0.12, 4), kBaseVertices);
-  EXPECT_EQ(maxVerticesForData(std::nan(""), 1), kBaseVertices);
+  // The rule: kBaseVertices, up to twice that for a clean sample (closest point) by its ratio scaled
+  // to kCurvedSamplePoints points (a ratio proportional to the spacing, so to 1 / sqrt(points)).
+  const std::size_t n = static_cast<std::size_t>(kCurvedSamplePoints);
+  EXPECT_EQ(maxVerticesForData(0.0, 1, n), kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(0.5 * kCurvedSampleRatio, 1, n), kBaseVertices + kBaseVertices / 2);
+  EXPECT_EQ(maxVerticesForData(kCurvedSampleRatio, 1, n), 2 * kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(0.12, 1, n), 2 * kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(0.12, 4, n), kBaseVertices);
+  EXPECT_EQ(maxVerticesForData(std::nan(""), 1, n), kBaseVertices);
+  // Four times the points of the same surface: half the spacing, half the ratio, the same budget.
+  EXPECT_EQ(maxVerticesForData(0.25 * kCurvedSampleRatio, 1, 4 * n), kBaseVertices + kBaseVertices / 2);
+  EXPECT_EQ(maxVerticesForData(0.5 * kCurvedSampleRatio, 1, n / 4), kBaseVertices + kBaseVertices / 4);
 
   // The fit applies it when max_vertices is 0, and never beyond the points; a bound given stays.
   // (Cancelled at the first step: the budget is set by then.)
@@ -162,7 +167,7 @@ TEST(Noise, VertexBudgetFromTheData)
   const ReconstructionResult a = reconstructSurface(clean, p, inputs);
   ASSERT_EQ(a.neighbors, 1);
   EXPECT_GT(a.noise_ratio, 0.0);
-  const std::size_t expected = std::min<std::size_t>(30000, maxVerticesForData(a.noise_ratio, 1));
+  const std::size_t expected = std::min<std::size_t>(30000, maxVerticesForData(a.noise_ratio, 1, clean.size()));
   EXPECT_EQ(a.vertex_budget, expected);
   EXPECT_GT(a.vertex_budget, static_cast<std::size_t>(kBaseVertices));
   const ReconstructionResult b = reconstructSurface(noisySphere(30000, 1.0, 0.012, 9), p, inputs);

@@ -180,19 +180,24 @@ struct CleanupParams
   * k given by the caller) or a flat sample: enough for a scanned object's detail at the scanners'
   * noise, and what the fit's time was measured against (README). */
 inline constexpr int kBaseVertices = 20000;
-/** \brief The noise ratio at and above which a clean sample (attraction to the closest point) gets
-  * twice kBaseVertices: half that of a clean sample of a smooth surface (noise.h). */
+/** \brief The noise ratio at and above which a clean sample of kCurvedSamplePoints points (attraction
+  * to the closest point) gets twice kBaseVertices: half that of a clean sample of a smooth surface
+  * (noise.h). */
 inline constexpr double kCurvedSampleRatio = 0.05;
+/** \brief The sample size kCurvedSampleRatio refers to. A clean sample's ratio is proportional to its
+  * spacing, so for the same surface to 1 / sqrt(points): the ratio is scaled to this size. */
+inline constexpr double kCurvedSamplePoints = 50000.0;
 
 /** \brief The vertex budget of ReconstructionParams::max_vertices = 0: kBaseVertices x (1 + c), with
-  * c = min(1, noise_ratio / kCurvedSampleRatio) when the attraction takes the closest point
-  * (neighbors = 1) and 0 otherwise. A clean sample's ratio measures how far the surface bends between
-  * its points (its curvature times the spacing, noise.h): where it bends at the sampling's scale
-  * every point is detail and the mesh needs vertices near the points' density to follow it (the
-  * face points then lie on the vertices' tangent planes, FacePoints::TangentPlanes); a flat sample
-  * (ratio near 0, the faces of a machined part) or a denser one fits with fewer; noise sets a floor
-  * that more vertices do not lower. */
-int maxVerticesForData(double noise_ratio, int neighbors);
+  * c = min(1, noise_ratio x sqrt(points / kCurvedSamplePoints) / kCurvedSampleRatio) when the
+  * attraction takes the closest point (neighbors = 1) and 0 otherwise. A clean sample's ratio
+  * measures how far the surface bends between its points (its curvature times the spacing,
+  * noise.h); scaled to a fixed sample size it measures the surface's bending at the scale of the
+  * object. A surface that bends everywhere needs vertices near a sample's density to follow it (the
+  * face points then lie on the vertices' tangent planes, FacePoints::TangentPlanes); a flat one
+  * (ratio near 0, the faces of a machined part) fits with fewer; noise sets a floor that more
+  * vertices do not lower. */
+int maxVerticesForData(double noise_ratio, int neighbors, std::size_t points);
 
 /** \brief Parameters of reconstructSurface(), one struct per stage. */
 struct ReconstructionParams
