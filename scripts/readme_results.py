@@ -142,10 +142,12 @@ the joined mesh is refitted to all the points. All in one run, measured against 
 
 ![Figure 3: the six parts fitted apart, then connected and refitted](bench/results/figure3_hand.png)
 
-The parts get half the vertex budget (`PartsParams::parts_budget`), the whole fit refines the rest
-where it is needed. A wall time from one run is noisy on this machine: paired with Poisson run by
-run (`farm-bench -n 5 --vs`), the hand from parts at 40,000 vertices took 1.37 x Poisson's wall
-time (4.95 s against 3.65 s, medians).
+The parts get half of 20,000 vertices (`PartsParams::parts_budget`; half the bound when one is
+given) and are fitted side by side on the two cores, one thread each; the whole fit takes the
+budget from all the points (40,000 on the hand) and refines where it is needed. A wall time from
+one run is noisy on this machine: paired with Poisson run by run (`farm-bench -n 5 --vs`, Poisson
+depth 8 on the suite's input with Open3D normals), the hand from parts with the defaults took 0.81 x
+Poisson's wall time (3.14 s against 3.95 s, medians; pairs from 0.76 to 0.95).
 """),
         ("Single views (`scripts/single_view.sh`)", lambda: f"""
 PCL's single-frame clouds with the defaults: `milk.pcd` (unorganized, one side of a carton), a
@@ -200,7 +202,8 @@ data-to-mesh pull costs a fixed time per data point and step, so it weighs most 
 """),
         ("Millions of points (`scripts/bench_large.sh`)", lambda: f"""
 1, 3 and 10 million points sampled uniformly on Igea (`shared/data/igea/igea.ply`) at run time,
-pcl_simplex with its defaults (no normals; a 20,000-vertex budget whatever the cloud's size) and
+pcl_simplex with its defaults (no normals; the budget from the data: 40,000 vertices on these clean
+samples) and
 PCL's Poisson at depth 10 given the triangles' exact normals, each in a child process of
 `pcl_simplex_compare` (peak memory includes the parent's pages it inherits, 0.1 to 0.8 GB);
 distances in units of the reference's bounding-box diagonal. Poisson is not run at 10 million.
