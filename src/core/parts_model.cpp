@@ -14,9 +14,9 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
-#include <limits>
 
 namespace pcl_simplex {
 
@@ -323,7 +323,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
         return !cancel;
       };
       fits[i] = reconstructSurface(part_points[i], p, in);
-        };
+    };
     const auto work = [&]() {
       for (std::size_t k; (k = next++) < order.size();) {
         try {

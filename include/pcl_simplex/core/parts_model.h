@@ -76,9 +76,9 @@ struct PartsParams
 {
   /** \brief The fit of each part. Its max_vertices is replaced by the part's share of
     *  parts_budget x whole.max_vertices (kBaseVertices when that is 0; its share of the points), at
-    *  least twice the initial sphere; it starts
-    *  from a sphere and stays closed (cleanup.open_missing 0) whatever is set here (see the file
-    *  documentation). */
+    *  least twice the initial sphere; it starts from a sphere and stays closed
+    *  (cleanup.open_missing 0) whatever is set here (see the file documentation). With threads
+    *  0 (all) or more than 1, that many parts are fitted side by side, one thread each. */
   ReconstructionParams part;
   /** \brief Share of whole.max_vertices the parts' fits divide among themselves by their points,
     *  (0, 1]; the rest is left to the whole fit's adaptive refinement. */
