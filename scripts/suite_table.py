@@ -100,7 +100,8 @@ def main():
             "| boundary edges | non-manifold edges | self-intersecting pairs | genus (components) | time s (median) "
             "| time s (fastest) | CPU s | peak MB | one thread: time s / CPU s |",
             "|---|---|---|--:|--:|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|"]
-    pictures, descriptions, notes, runs, commits, comparisons, samples = [], [], [], set(), set(), [], set()
+    pictures, descriptions, notes, runs, comparisons, samples = [], [], [], set(), [], set()
+    commits = {}  # "commit" or "commit (one-thread timing)" -> the inputs measured there
     spread = []  # (slowest / fastest run, input, method)
     single_runs = set()
     for name in names:
@@ -111,7 +112,7 @@ def main():
         descriptions.append("- **%s**: %s; reference %s." % (label, source, reference))
         for f, what in (("commit.txt", "%s"), ("threads1.commit.txt", "%s (one-thread timing)")):
             try:
-                commits.add(what % open(os.path.join(d, f)).read().strip())
+                commits.setdefault(what % open(os.path.join(d, f)).read().strip(), []).append(label)
             except OSError:
                 pass
         steps = []
@@ -246,8 +247,11 @@ def main():
     text += ["## Inputs", "", *descriptions, ""]
     if notes:
         text += ["## Notes from the run", "", *notes, ""]
-    if commits:
-        text += ["Measured at commit %s." % "; ".join(sorted(commits)), ""]
+    if len(commits) <= 2 and all(len(v) == len(descriptions) for v in commits.values()):
+        text += ["Measured at commit %s." % "; ".join(sorted(commits)), ""] if commits else []
+    else:  # inputs measured at different commits: which where
+        text += ["Measured at commit %s." % "; ".join(
+            "%s: %s" % (c, " / ".join(commits[c])) for c in sorted(commits, key=lambda c: -len(commits[c]))), ""]
     if pictures:
         text += ["## Pictures (pcl_simplex | Poisson | GP3, one camera per input)", ""]
         for label, png in pictures:
