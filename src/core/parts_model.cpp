@@ -269,14 +269,9 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
 
   // Progress: the parts share the first half of the work by their points, the whole fit the second.
   PartsResult result;
-  double done_before = 0.0, share = 0.0;
-  ReconstructionInputs fit_inputs = inputs;
-  if (inputs.progress)
-    fit_inputs.progress = [&](const ProgressInfo& info) {
-      ProgressInfo scaled = info;
-      scaled.fraction_done = done_before + share * info.fraction_done;
-      return inputs.progress(scaled);
-    };
+  std::vector<double> share(parts.size()); // of the points
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    share[i] = static_cast<double>(parts[i].indices.size()) / static_cast<double>(assigned);
 
   // 1. Each part on its own, closed, from a sphere; with several threads, the parts' fits run side
   //    by side, one thread each, the largest first (a fit on one thread gives what it gives on more).
@@ -302,8 +297,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
       p.cleanup.open_missing = 0.0;
       if (workers > 1)
         p.threads = 1;
-      const double part_share = static_cast<double>(parts[i].indices.size()) / static_cast<double>(assigned);
-      p.max_vertices = std::max(2 * sphere, static_cast<int>(part_share * params.parts_budget * whole_max));
+      p.max_vertices = std::max(2 * sphere, static_cast<int>(share[i] * params.parts_budget * whole_max));
       ReconstructionInputs in = inputs;
       // Every fit stops at its next report once one is cancelled or has failed.
       in.progress = [&, i](const ProgressInfo& info) {
@@ -316,8 +310,7 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
         ProgressInfo scaled = info;
         scaled.fraction_done = 0.0;
         for (std::size_t j = 0; j < parts.size(); ++j)
-          scaled.fraction_done +=
-              0.5 * static_cast<double>(parts[j].indices.size()) / static_cast<double>(assigned) * fraction[j];
+          scaled.fraction_done += 0.5 * share[j] * fraction[j];
         if (!inputs.progress(scaled))
           cancel = true;
         return !cancel;
@@ -344,7 +337,6 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
       if (e)
         std::rethrow_exception(e);
   }
-  done_before = 0.5;
   std::vector<std::uint32_t> part_of_vertex; // part of each vertex slot of result.parts
   std::vector<double> spacing;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -484,10 +476,14 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
   ReconstructionParams whole = params.whole;
   if (whole.max_vertices > 0) // 0: from the data, and at least the joined mesh
     whole.max_vertices = std::max(whole.max_vertices, static_cast<int>(joined.numVertices()));
-  ReconstructionInputs whole_inputs = fit_inputs;
+  ReconstructionInputs whole_inputs = inputs;
   whole_inputs.initial = &joined;
-  done_before = 0.5;
-  share = 0.5;
+  if (inputs.progress)
+    whole_inputs.progress = [&inputs](const ProgressInfo& info) {
+      ProgressInfo scaled = info;
+      scaled.fraction_done = 0.5 + 0.5 * info.fraction_done;
+      return inputs.progress(scaled);
+    };
   result.whole = reconstructSurface(points, whole, whole_inputs);
 
   result.cancelled = result.whole.cancelled;

@@ -331,8 +331,8 @@ struct ReconstructionResult
   /** \brief The face points the output's triangles must use (toTriangleMesh()), those the fit's
     *  crossings were removed for: Centroid for a sheet fitted along the rays (along_rays);
     *  TangentPlanes when the vertices were attracted to single data points (neighbors 1, no image
-    *  normal-line targets: the data taken
-    *  as samples of the surface, so the vertices' tangent planes follow it), else OnSurface. */
+    *  normal-line targets: the data taken as samples of the surface, so the vertices' tangent
+    *  planes follow it), else OnSurface. */
   FacePoints face_points = FacePoints::OnSurface;
   /** \brief face_points. */
   FacePoints facePoints() const { return face_points; }
