@@ -106,7 +106,11 @@ makeOptions(Settings& s)
     .real("-gamma", p.adaptation.gamma, Range::closed(0, 0.5), "G", "metric-parameter adaptation gain, 0 = off")
     .integer("-adapt_every", p.adaptation.every, Range::atLeast(1), "P", "iterations between adaptations")
     .real("-refine", p.refinement.threshold, Range::closed(0, 10), "T",
-          "refinement threshold, fraction of the initial mean face area, 0 = off")
+          "faces whose refinement criterion exceeds T x the initial mean face area are\n"
+          "split, 0 = no refinement")
+    .real("-refine_noise", p.refinement.noise_stop, Range::closed(0, 100), "F",
+          "stop refining before the budget once the faces' RMS residual is at most F x the\n"
+          "noise a target keeps (the data's noise deviation / sqrt(K)), 0 = refine to the budget")
     .real("-open_missing", p.cleanup.open_missing, Range::closed(0, 1000), "K",
           "leave out faces with no data point within K x the median point spacing\n"
           "(opens the surface where the data is missing), 0 = closed")
@@ -481,6 +485,15 @@ fitAndSave(const Run& run, typename pcl::PointCloud<PointT>::Ptr cloud, pcl::Poi
   if (p.data.neighbors == 0)
     print_info("  attraction to the mean of %d nearest points (noise ratio %.2f, -neighbors 0)\n",
                simplex.getUsedNeighbors(), simplex.getNoiseRatio());
+  print_info("  noise deviation of the data %g (%.3g x the point spacing)", r.noise_sigma,
+             r.point_spacing > 0.0 ? r.noise_sigma / r.point_spacing : 0.0);
+  if (r.face_residual > 0.0 && !r.refinement_at_noise)
+    print_info(", faces' RMS residual %g at the last refinement pass below the budget", r.face_residual);
+  print_info("\n");
+  if (r.refinement_at_noise)
+    print_info("  refinement stopped below the budget: the faces' RMS residual %g is within %g x the noise a "
+               "target keeps (noise deviation %g / sqrt(%d); -refine_noise 0 refines to the budget)\n",
+               r.face_residual, p.refinement.noise_stop, r.noise_sigma, r.neighbors);
   if (simplex.getRemovedOutliers() > 0)
     print_info("  %zu isolated points ignored (-outliers %g)\n", simplex.getRemovedOutliers(), p.data.outlier_factor);
   if (r.end_contours > 0)

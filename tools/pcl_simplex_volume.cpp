@@ -216,6 +216,8 @@ const std::vector<Option> kOptions = {
   real("-refine", "T", "refinement threshold, fraction of the initial mean face area, 0 = off",
        [](Settings& s) -> double& { return s.fit.refinement.threshold; }),
   integer("-refine_passes", "N", "largest number of refinement passes", [](Settings& s) -> int& { return s.fit.refinement.passes; }),
+  real("-refine_noise", "F", "stop refining below the budget once the faces' RMS residual is within F x the iso points' noise, 0 = refine to the budget",
+       [](Settings& s) -> double& { return s.fit.refinement.noise_stop; }),
   real("-coarsen", "F", "at the vertex budget, merge faces whose criteria sum below F x the refinement threshold, 0 = off",
        [](Settings& s) -> double& { return s.fit.coarsening.threshold; }),
   integer("-coarsen_cycles", "N", "coarsening cycles at the budget", [](Settings& s) -> int& { return s.fit.coarsening.cycles; }),

@@ -137,6 +137,12 @@ public:
   /** \brief Refinement threshold as a fraction of the initial mean face area (paper §4.2), 0 = off (default 0.01). */
   inline void setRefine(double t) { params_.refinement.threshold = t; }
   inline double getRefine() const { return params_.refinement.threshold; }
+  /** \brief Stop refining below the budget once the faces' RMS residual is within F x the noise a
+    *  target keeps (RefinementParams::noise_stop; 0 = refine to the budget). */
+  inline void setRefineNoiseStop(double f) { params_.refinement.noise_stop = f; }
+  inline double getRefineNoiseStop() const { return params_.refinement.noise_stop; }
+  /** \brief The data's noise deviation estimated by the last reconstruction (absolute units). */
+  inline double getNoiseDeviation() const { return result_.noise_sigma; }
   /** \brief Open the surface where the data is missing: zones of faces with no data point within
     *  k x the median point spacing become holes whose contours fit the border of the data (end
     *  contours); 0 = closed surface (default 3). */

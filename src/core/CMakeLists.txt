@@ -36,6 +36,7 @@ add_library(pcl_simplex_core
   topology_cut.cpp
   contour.cpp
   adaptation.cpp
+  face_residual.cpp
   volume_image.cpp
   image_force.cpp
   iso_points.cpp

@@ -289,10 +289,7 @@ faceElongation(const SimplexMesh& mesh, FaceId f, double max_elongation)
   const double cap = std::max(1.0, max_elongation);
   const std::vector<VertexId> vs = mesh.faceVertices(f);
   const Vec3 c = faceCentroid(mesh, f);
-  Vec3 area{0, 0, 0};
-  for (std::size_t k = 0; k < vs.size(); ++k)
-    area += cross(mesh.position(vs[k]) - c, mesh.position(vs[(k + 1) % vs.size()]) - c);
-  const Vec3 nrm = normalized(area);
+  const Vec3 nrm = faceNormal(mesh, f);
   if (squaredNorm(nrm) == 0.0)
     return cap;
   Vec3 u, v;

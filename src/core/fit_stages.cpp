@@ -3,6 +3,7 @@
 #include <pcl_simplex/core/bvh_intersection_finder.h>
 #include <pcl_simplex/core/end_contours.h>
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/face_residual.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/missing_data.h>
 #include <pcl_simplex/core/noise.h>
@@ -95,6 +96,23 @@ currentCriterion(const FitContext& fit, const DeformationParams& dp)
     if (found[v.idx()])
       distance[v.idx()] = norm(target[v.idx()] - fit.mesh.position(v));
   return refinementCriterion(fit.mesh, geometry, distance, dp.distance);
+}
+
+/** RefinementParams::noise_stop: whether the faces' residual is within the stop's multiple of the
+  * targets' noise; records the residual, and that the stop was reached. */
+bool
+reachedNoiseFloor(const FitContext& fit, const DeformationParams& dp, ReconstructionResult& result)
+{
+  const double stop = fit.params.refinement.noise_stop;
+  if (!(stop > 0.0) || !(fit.data.noise_sigma > 0.0))
+    return false;
+  const FaceResiduals r = faceResiduals(fit.mesh, *fit.data.query, static_cast<std::size_t>(dp.neighbors),
+                                        dp.cutoff * dp.distance, fit.facePoints(), {}, fit.threads());
+  result.face_residual = r.rms;
+  const double floor = stop * fit.data.noise_sigma / std::sqrt(static_cast<double>(dp.neighbors));
+  const bool reached = r.measured > 0 && r.rms <= floor;
+  result.refinement_at_noise = result.refinement_at_noise || reached;
+  return reached;
 }
 
 } // namespace
@@ -193,9 +211,11 @@ prepareData(const std::vector<Vec3>& points, const ReconstructionParams& params,
       statistics = makeRTreeClosestPoint(data.points);
   }
   const ClosestPointQuery& index = statistics ? *statistics : *data.query;
+  const NoiseEstimate noise = detail::estimateNoise(data.points, index, kNoiseNeighbors, kNoiseSamples, threads);
+  data.noise_sigma = result.noise_sigma = noise.sigma;
   int k = params.data.neighbors;
   if (k == 0) {
-    result.noise_ratio = detail::estimateNoiseRatio(data.points, index, kNoiseNeighbors, kNoiseSamples, threads);
+    result.noise_ratio = noise.ratio;
     k = neighborsForNoise(result.noise_ratio);
     // Isolated points set aside mark contaminated data: outliers near the surface stayed, and a
     // single closest point follows each of them.
@@ -463,7 +483,14 @@ adaptAndRefine(FitContext& fit, ReconstructionResult& result)
   for (int pass = 0; pass < p.refinement.passes && !fit.cancelled; ++pass) {
     // At the vertex budget: coarsen flat, well-fitted regions (while cycles are left) to free
     // vertices for the faces that still fit badly, else stop.
-    const bool at_budget = fit.mesh.numVertices() + 2 > fit.budget;
+    bool at_budget = fit.mesh.numVertices() + 2 > fit.budget;
+    // Where the fit has come down to the noise its targets keep, the data asks for no more
+    // vertices: their number is the budget from here on, and the coarsening cycles redistribute
+    // them (from faces that fit to the noise to those that fit worse).
+    if (!at_budget && reachedNoiseFloor(fit, dp, result)) {
+      fit.budget = fit.mesh.numVertices();
+      at_budget = true;
+    }
     if (at_budget && cycles_left-- <= 0)
       break;
     std::vector<double> criterion = currentCriterion(fit, dp);

@@ -23,6 +23,7 @@ struct FitData
   const ClosestPointQuery* query = nullptr;    ///< the index in use
   double diagonal = 0.0;                       ///< bounding-box diagonal of points
   double spacing = 0.0;                        ///< median nearest-neighbour distance
+  double noise_sigma = 0.0;                    ///< NoiseEstimate::sigma
   int neighbors = 1;                           ///< k of the target estimate
   /** ReconstructionParams::max_vertices, or maxVerticesForData() when that is 0. */
   int max_vertices = kBaseVertices;

@@ -263,6 +263,21 @@ faceArea(const SimplexMesh& mesh, FaceId f)
   return area;
 }
 
+Vec3
+faceNormal(const SimplexMesh& mesh, FaceId f)
+{
+  const Vec3 c = faceCentroid(mesh, f);
+  Vec3 area{0, 0, 0};
+  const DartId start = mesh.faceDart(f);
+  DartId d = start;
+  do {
+    const DartId e = mesh.faceNext(d);
+    area += cross(mesh.position(SimplexMesh::vertexOf(d)) - c, mesh.position(SimplexMesh::vertexOf(e)) - c);
+    d = e;
+  } while (d != start);
+  return normalized(area);
+}
+
 double
 faceGaussCurvature(const SimplexMesh& mesh, const SimplexGeometry& geometry, FaceId f)
 {

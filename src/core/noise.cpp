@@ -6,6 +6,8 @@
 #include "point_rtree.h"
 #include "point_statistics.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -32,26 +34,80 @@ smallestSymmetricEigenvalue(double a00, double a01, double a02, double a11, doub
   return q + 2.0 * p * std::cos(phi + 2.0 * kPi / 3.0);
 }
 
-double
-estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_samples, int threads)
+NoiseEstimate
+estimateNoise(const std::vector<Vec3>& points, int k, std::size_t max_samples, int threads)
 {
   if (k < 3 || k > 64)
-    throw InvalidInputError("noise ratio: k = " + std::to_string(k) + ", expected 3 to 64");
+    throw InvalidInputError("noise estimate: k = " + std::to_string(k) + ", expected 3 to 64");
   if (max_samples == 0)
-    throw InvalidInputError("noise ratio: max samples = 0, expected at least 1");
+    throw InvalidInputError("noise estimate: max samples = 0, expected at least 1");
   if (points.size() <= static_cast<std::size_t>(k))
-    return 0.0;
-  requireFinitePoints(points, "noise ratio");
-  return detail::estimateNoiseRatio(points, *makeRTreeClosestPoint(points), k, max_samples, threads);
+    return {};
+  requireFinitePoints(points, "noise estimate");
+  return detail::estimateNoise(points, *makeRTreeClosestPoint(points), k, max_samples, threads);
 }
 
 double
-detail::estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
-                           std::size_t max_samples, int threads)
+estimateNoiseRatio(const std::vector<Vec3>& points, int k, std::size_t max_samples, int threads)
+{
+  return estimateNoise(points, k, max_samples, threads).ratio;
+}
+
+namespace {
+
+/** RMS height of points[0..n) over their least-squares quadric z = a u^2 + b uv + c v^2 + d u + e v + f
+  * in the frame of their principal axes (u, v along the two largest, z along the smallest), with
+  * n - 6 degrees of freedom; -1 when n < kMinQuadricPoints or the points span no plane. */
+double
+quadricResidual(const Vec3* points, std::size_t n)
+{
+  constexpr std::size_t kMinQuadricPoints = 10; // 6 unknowns and at least 4 degrees of freedom
+  if (n < kMinQuadricPoints)
+    return -1.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < n; ++j)
+    mean += Eigen::Vector3d(points[j].x, points[j].y, points[j].z);
+  mean /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d d = Eigen::Vector3d(points[j].x, points[j].y, points[j].z) - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(cov);
+  const double extent = std::sqrt(std::max(0.0, pca.eigenvalues()(2) / static_cast<double>(n)));
+  if (!(extent > 0.0) || !(pca.eigenvalues()(1) > 0.0))
+    return -1.0;
+  // u, v scaled by the spread for a well-conditioned system; z keeps its units.
+  Eigen::MatrixXd a(n, 6);
+  Eigen::VectorXd z(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d d = Eigen::Vector3d(points[j].x, points[j].y, points[j].z) - mean;
+    const double u = d.dot(pca.eigenvectors().col(2)) / extent, v = d.dot(pca.eigenvectors().col(1)) / extent;
+    a.row(static_cast<Eigen::Index>(j)) << u * u, u * v, v * v, u, v, 1.0;
+    z(static_cast<Eigen::Index>(j)) = d.dot(pca.eigenvectors().col(0));
+  }
+  const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(z);
+  const double squares = (a * coef - z).squaredNorm();
+  return std::sqrt(squares / static_cast<double>(n - 6));
+}
+
+double
+median(std::vector<double>& v)
+{
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+} // namespace
+
+NoiseEstimate
+detail::estimateNoise(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k, std::size_t max_samples,
+                      int threads)
 {
   if (points.size() <= static_cast<std::size_t>(k))
-    return 0.0;
-  std::vector<double> spacing, residual;
+    return {};
+  std::vector<double> spacing, residual, height;
   // The point itself (the nearest hit) and its k nearest others.
   forEachNearestPoint(
       points, sampleIndices(points.size(), max_samples), index, k + 1, threads,
@@ -81,18 +137,25 @@ detail::estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQu
             smallestSymmetricEigenvalue(c00 * inv, c01 * inv, c02 * inv, c11 * inv, c12 * inv, c22 * inv);
         spacing.push_back(nearest);
         residual.push_back(std::sqrt(std::max(0.0, lambda)));
+        const double h = quadricResidual(hits, found);
+        if (h >= 0.0)
+          height.push_back(h);
       });
+  NoiseEstimate e;
   if (spacing.empty())
-    return 0.0;
-  auto median = [](std::vector<double>& v) {
-    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
-  };
+    return e;
+  e.sigma = height.empty() ? 0.0 : median(height);
   const double s = median(spacing);
-  if (!(s > 0.0))
-    return 0.0;
-  return median(residual) / s;
+  if (s > 0.0)
+    e.ratio = median(residual) / s;
+  return e;
+}
+
+double
+detail::estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
+                           std::size_t max_samples, int threads)
+{
+  return estimateNoise(points, index, k, max_samples, threads).ratio;
 }
 
 int

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <pcl_simplex/core/closest_point.h>
+#include <pcl_simplex/core/noise.h>
 
 #include <algorithm>
 #include <limits>
@@ -51,6 +52,10 @@ std::vector<std::uint8_t> findIsolatedPoints(const std::vector<Vec3>& points, co
 /** medianPointSpacing() over index (2 nearest of the points); points finite. */
 double medianPointSpacing(const std::vector<Vec3>& points, const ClosestPointQuery& index, std::size_t max_samples,
                           int threads = 1);
+
+/** estimateNoise() over index (k + 1 nearest of the points); points finite, k and max_samples checked. */
+NoiseEstimate estimateNoise(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
+                            std::size_t max_samples, int threads);
 
 /** estimateNoiseRatio() over index (k + 1 nearest of the points); points finite, k and max_samples
   * checked. */

@@ -68,6 +68,7 @@ ReconstructionParams::validate() const
   requireInRange(refinement.threshold, 0.0, 10.0, false, "refine");
   requireIntInRange(refinement.passes, 0, 1000, "refine passes");
   requireIntInRange(refinement.iterations, 1, 1000000, "refine iterations");
+  requireInRange(refinement.noise_stop, 0.0, 100.0, false, "refine noise stop");
   requireInRange(coarsening.threshold, 0.0, 100.0, false, "coarsen");
   requireIntInRange(coarsening.cycles, 0, 1000, "coarsen cycles");
   requireInRange(coarsening.floor, 0.0, 1.0, true, "coarsen floor");

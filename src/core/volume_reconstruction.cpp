@@ -74,6 +74,7 @@ volumeReconstructionDefaults()
   p.dynamics.constraint = ShapeConstraint::NormalContinuity;
   p.dynamics.data_attraction = 0.0;
   p.data.neighbors = 1;
+  p.refinement.noise_stop = 0.0;
   return p;
 }
 

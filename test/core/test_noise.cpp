@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/errors.h>
+#include <pcl_simplex/core/face_residual.h>
 #include <pcl_simplex/core/noise.h>
 #include <pcl_simplex/core/reconstruction.h>
 
@@ -177,4 +178,67 @@ TEST(Noise, VertexBudgetFromTheData)
   EXPECT_EQ(reconstructSurface(clean, p, inputs).vertex_budget, 5000u);
   p.max_vertices = 10; // 0 or 20 to 5e7
   EXPECT_THROW(reconstructSurface(clean, p, inputs), InvalidInputError);
+}
+
+TEST(Noise, DeviationIsTheNoiseOffTheSurfaceWhateverItsCurvature)
+{
+  // A plane and clean spheres score about 0: the quadric follows the curvature that the noise
+  // ratio's plane cannot (ratio x spacing is many times the estimate), at 20,000 points on the unit
+  // sphere and at 2,000 (three times the spacing, three times the bending between neighbours).
+  std::vector<Vec3> grid;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j)
+      grid.push_back({0.1 * i, 0.1 * j, 2.0});
+  EXPECT_NEAR(estimateNoise(grid).sigma, 0.0, 1e-9);
+  for (int n : {20000, 2000}) {
+    const NoiseEstimate e = estimateNoise(noisySphere(n, 1.0, 0.0, 11));
+    const double spacing = std::sqrt(4.0 * kPi / n);
+    EXPECT_LT(e.sigma, 0.002 * spacing) << n << " points";
+    EXPECT_GT(e.ratio * spacing, 10.0 * e.sigma) << n << " points";
+  }
+  // Gaussian noise of deviation s per coordinate departs from the surface by s along its normal:
+  // the estimate is s within 15 % (the median of an RMS over 11 degrees of freedom is 0.97 s).
+  for (int n : {20000, 2000})
+    for (double s : {0.001, 0.003, 0.01}) {
+      const double sigma = estimateNoise(noisySphere(n, 1.0, s, 12)).sigma;
+      EXPECT_NEAR(sigma / s, 1.0, 0.15) << n << " points, s " << s;
+    }
+  EXPECT_EQ(estimateNoise({{0, 0, 0}, {1, 0, 0}}).sigma, 0.0); // too few points
+  EXPECT_EQ(estimateNoise(noisySphere(500, 1.0, 0.01, 3), 8).sigma, 0.0); // too few for the quadric
+  EXPECT_THROW(estimateNoise(grid, 2), InvalidInputError);
+  EXPECT_THROW(estimateNoise(grid, 16, 0), InvalidInputError);
+}
+
+TEST(Noise, RefinementStopsWhereTheFitReachesTheNoise)
+{
+  // A noisy sphere with a budget it does not need: refinement stops once the faces' RMS residual
+  // is within noise_stop x sigma / sqrt(k), below the budget; without the stop it goes on to it.
+  // A clean sample (sigma about 0) is refined to the budget.
+  ReconstructionParams p;
+  p.max_vertices = 8000;
+  p.approach.initial_vertices = 320;
+  const std::vector<Vec3> noisy = noisySphere(20000, 1.0, 0.01, 13);
+  const ReconstructionResult a = reconstructSurface(noisy, p);
+  EXPECT_NEAR(a.noise_sigma / 0.01, 1.0, 0.15);
+  EXPECT_TRUE(a.refinement_at_noise);
+  EXPECT_LT(a.mesh.numVertices() + 2, a.vertex_budget);
+  EXPECT_GT(a.face_residual, 0.0);
+  EXPECT_LE(a.face_residual, p.refinement.noise_stop * a.noise_sigma / std::sqrt(static_cast<double>(a.neighbors)));
+  // The stop's residual is measured, not assumed: the faces lie that close to the data.
+  const FaceResiduals r = faceResiduals(a.mesh, BruteForceClosestPoint(noisy), static_cast<std::size_t>(a.neighbors),
+                                        1.0, a.facePoints());
+  EXPECT_LT(std::abs(r.rms / a.face_residual - 1.0), 0.1);
+
+  p.refinement.noise_stop = 0.0;
+  const ReconstructionResult b = reconstructSurface(noisy, p);
+  EXPECT_FALSE(b.refinement_at_noise);
+  EXPECT_GE(b.mesh.numVertices() + 2, b.vertex_budget);
+
+  p.refinement.noise_stop = kSqrt2;
+  const ReconstructionResult c = reconstructSurface(noisySphere(20000, 1.0, 0.0, 14), p);
+  EXPECT_FALSE(c.refinement_at_noise);
+  EXPECT_GE(c.mesh.numVertices() + 2, c.vertex_budget);
+
+  p.refinement.noise_stop = -1.0;
+  EXPECT_THROW(p.validate(), InvalidInputError);
 }

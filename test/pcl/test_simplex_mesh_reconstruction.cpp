@@ -192,6 +192,21 @@ TEST(SimplexMeshReconstruction, NoisyDataIsAveragedOverMoreNeighbours)
   EXPECT_EQ(s.getUsedNeighbors(), 4);
   EXPECT_DOUBLE_EQ(s.getNoiseRatio(), 0.0);
   EXPECT_LT(automatic, meanRadialError(mesh));
+  // The noise deviation and the refinement's noise stop: with the points' own k the fit stops
+  // below its budget where it reaches the noise; with the stop off it refines to the budget.
+  s.setNeighbors(0);
+  s.reconstruct(mesh);
+  EXPECT_NEAR(s.getNoiseDeviation() / 0.012, 1.0, 0.15);
+  EXPECT_TRUE(s.getResult().refinement_at_noise);
+  EXPECT_LT(s.getResult().mesh.numVertices() + 2, s.getResult().vertex_budget);
+  s.setRefineNoiseStop(0.0);
+  s.reconstruct(mesh);
+  EXPECT_FALSE(s.getResult().refinement_at_noise);
+  EXPECT_GE(s.getResult().mesh.numVertices() + 2, s.getResult().vertex_budget);
+  s.setRefineNoiseStop(-1.0);
+  s.reconstruct(mesh);
+  EXPECT_TRUE(mesh.polygons.empty());
+  s.setRefineNoiseStop(pcl_simplex::kSqrt2);
   s.setNeighbors(-1);
   s.reconstruct(mesh);
   EXPECT_TRUE(mesh.polygons.empty());

@@ -125,6 +125,10 @@ double faceArea(const SimplexMesh& mesh, FaceId f);
 /** \brief Centroid of the vertices of f. */
 Vec3 faceCentroid(const SimplexMesh& mesh, FaceId f);
 
+/** \brief Unit normal of face f: the direction of the sum of cross(x_k - c, x_k+1 - c) over its
+  * cycle, c = faceCentroid() (0 for a degenerate face). */
+Vec3 faceNormal(const SimplexMesh& mesh, FaceId f);
+
 /** \brief Mean edge length of the live mesh (0 when it has no vertex). */
 double meanEdgeLength(const SimplexMesh& mesh);
 

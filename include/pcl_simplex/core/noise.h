@@ -33,6 +33,26 @@ namespace pcl_simplex {
 constexpr int kNoiseNeighbors = 16;
 constexpr std::size_t kNoiseSamples = 2000;
 
+/** \brief What estimateNoise() learns from the data's neighbourhoods. */
+struct NoiseEstimate
+{
+  /** \brief The noise ratio (file documentation); 0 when it cannot be estimated. */
+  double ratio = 0.0;
+  /** \brief The noise's standard deviation in the data's units: the median over the sampled points
+    *  of the RMS height of the point and its k nearest neighbours over their least-squares quadric
+    *  (in their principal frame, with k + 1 - 6 degrees of freedom). Unlike the plane of the ratio,
+    *  the quadric follows the surface's curvature across the neighbourhood, so a clean sample of a
+    *  smooth surface scores about 0 and Gaussian noise of deviation s about s (the median of the
+    *  RMS over 11 degrees of freedom is 0.97 s); offsets between registered scans count as noise. */
+  double sigma = 0.0;
+};
+
+/** \brief NoiseEstimate of the data over a deterministic sample of at most max_samples points, with
+  *  k nearest neighbours (3 to 64; the quadric needs k >= 9, else sigma is 0).
+  * \throw InvalidInputError on a non-finite point, k out of range or max_samples = 0 */
+NoiseEstimate estimateNoise(const std::vector<Vec3>& points, int k = kNoiseNeighbors,
+                            std::size_t max_samples = kNoiseSamples, int threads = 0);
+
 /** \brief Noise ratio of the data (see the file documentation), over a deterministic sample of at
   *  most max_samples points (every n-th point).
   * \param[in] points the data (finite)

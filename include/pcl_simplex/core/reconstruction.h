@@ -126,6 +126,9 @@ struct AdaptationParams
   int every = 10;
 };
 
+/** \brief sqrt 2, RefinementParams::noise_stop's default. */
+inline constexpr double kSqrt2 = 1.4142135623730951;
+
 /** \brief Stage 3: adaptive refinement (§4.2). */
 struct RefinementParams
 {
@@ -137,6 +140,14 @@ struct RefinementParams
   int passes = 20;
   /** \brief Iterations of deformation after each pass, >= 1 (half of them after a coarsening cycle). */
   int iterations = 30;
+  /** \brief Refinement stops adding vertices before the budget once the faces' RMS residual
+    *  (face_residual.h) is at most noise_stop x the noise a target keeps, sigma / sqrt(k) (sigma:
+    *  NoiseEstimate of the data, k: the force's neighbours), [0, 100]; 0 refines to the budget. The
+    *  vertices it has then are the budget of the coarsening cycles. The residual is the fit's error
+    *  and the target's noise added in quadrature, so at the default sqrt 2 the fit's error has come
+    *  down to the targets' own noise: smaller faces would follow the noise. A clean sample (sigma
+    *  about 0) is refined to the budget. */
+  double noise_stop = kSqrt2;
 };
 
 /** \brief Stage 4: coarsening cycles at the vertex budget. */
@@ -313,6 +324,16 @@ struct ReconstructionResult
   double point_spacing = 0;  ///< median nearest-neighbour distance of the data (absolute units)
   std::size_t removed_outliers = 0; ///< isolated points set aside (DataParams::outlier_factor)
   double noise_ratio = 0;    ///< estimated when DataParams::neighbors is 0, else 0
+  /** \brief The data's noise deviation (NoiseEstimate::sigma, absolute units); with neighbors, the
+    *  noise floor of the refinement's stop (RefinementParams::noise_stop). */
+  double noise_sigma = 0;
+  /** \brief RMS residual of the faces (face_residual.h, absolute units) when the refinement's noise
+    *  stop last tested it (before each pass below the budget, when the data has a noise estimate;
+    *  0 when it never did). */
+  double face_residual = 0;
+  /** \brief Refinement stopped before the budget because the faces' residual reached the noise
+    *  floor (RefinementParams::noise_stop). */
+  bool refinement_at_noise = false;
   int neighbors = 0;         ///< k of the target estimate used
   std::size_t end_contours = 0;      ///< holes opened where there is no data (end_contours.h)
   std::size_t opened_faces = 0;      ///< surface faces those holes replace

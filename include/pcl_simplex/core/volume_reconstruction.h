@@ -67,7 +67,8 @@ struct VolumeReconstructionResult
 /** \brief The defaults of ReconstructionParams with what suits an iso-surface: normal continuity
   *  (the mean-curvature constraint of the internal force sends folded vertices of the CT skull
   *  hundreds of millimetres away), no data-to-mesh pull (the iso points of inner surfaces would
-  *  pull the outer model in), the nearest point as the refinement's target (no scanner noise). */
+  *  pull the outer model in), the nearest point as the refinement's target and refinement to the
+  *  budget (no scanner noise: the iso points' scatter about a quadric is the voxels' staircase). */
 ReconstructionParams volumeReconstructionDefaults();
 
 /** \brief Fit a simplex mesh to the surface of a volume image.
