@@ -3,7 +3,8 @@
 
 Inputs (run the scripts first): out/bench/bunny.md (bench_bunny.sh), bench/results/bunny_compare.md
 (bench_compare.sh), out/bench/adaptivity.md, figure2_cube.md, figure4.md (bench_adaptivity.sh), bench/results/figure3_hand.md (figure3_hand.sh),
-out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh), out/bench/itk.md (bench_itk.sh), out/bench/large.md (bench_large.sh),
+out/sweep/summary.md (robustness_sweep.sh), out/bench/throughput.md (bench_throughput.sh),
+bench/results/noise_stop.md (bench_noise_stop.sh), out/bench/itk.md (bench_itk.sh), out/bench/large.md (bench_large.sh),
 bench/results/suite.md and suite_<input>.png (bench_suite.sh).
 The section sits between the markers <!-- results:begin --> and <!-- results:end -->. A subsection
 whose inputs are missing (out/ is not committed) keeps its current text in the README.
@@ -213,6 +214,17 @@ the outcome of fragile fits: the 500-vertex open start over the SOR-filtered bun
 broken with subsets of 8, 16 or 64 points per vertex and whole with 32 or with all of them.
 
 {table("out/bench/large.md")}
+"""),
+        ("Refinement's noise stop (`scripts/bench_noise_stop.sh`)", lambda: f"""
+Refinement stops adding vertices below the budget once the faces' RMS residual (each face point's
+distance, along its face's normal, to its target) is within √2 × σ / √k, the noise a target of k
+points keeps (σ: the data's noise deviation, the points' RMS height over their local quadric); the
+vertices it has then are the coarsening cycles' budget. On the suite's inputs the default budget is
+reached first (their outputs are byte-identical with and without the stop); with a budget the data
+does not need (80,000, capped at the points), the stop decides. One run each, Chamfer-L1 and HD95 in
+units of 1e-3 of the reference's diagonal.
+
+{table("bench/results/noise_stop.md")}
 """),
         ("ITK in the same run (`scripts/bench_itk.sh`)", lambda: f"""
 ITK 5.2's `DeformableSimplexMesh3DFilter` and pcl_simplex's Deformer, one thread each, from the same
