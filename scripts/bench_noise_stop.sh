@@ -20,6 +20,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 out=bench/results/noise_stop.md
 rows=()
+# The commit of the code measured: the last one that changed the library or the tools (+ "plus
+# changes" when they have uncommitted changes).
+code=$(git log -1 --format=%h -- src include tools CMakeLists.txt)
+git diff --quiet HEAD -- src include tools CMakeLists.txt || code="$code plus uncommitted changes"
 for name in $INPUTS; do
   dir=out/suite/$name
   if [ ! -f "$dir/points.pcd" ] || [ ! -f "$dir/reference" ]; then
@@ -55,7 +59,7 @@ done
 {
   echo "# Refinement's noise stop"
   echo
-  echo "Measured at $(git rev-parse --short HEAD) by \`scripts/bench_noise_stop.sh\` (one run each)."
+  echo "Measured with the code of $code by \`scripts/bench_noise_stop.sh\` (one run each)."
   echo
   echo "| input | -max_vertices | noise stop | simplex vertices | stopped at the noise | noise deviation | Chamfer-L1 (1e-3 diag) | HD95 (1e-3 diag) | wall s |"
   echo "|---|---|---|---|---|---|---|---|---|"
