@@ -10,7 +10,7 @@ namespace pcl_simplex {
 
 FaceResiduals
 faceResiduals(const SimplexMesh& mesh, const ClosestPointQuery& query, std::size_t k, double max_distance,
-              FacePoints where, FaceProperty<std::uint8_t> on_surface, int threads)
+              FacePoints where, FaceProperty<std::uint8_t> on_surface, int threads, std::size_t max_faces)
 {
   if (k == 0)
     throw InvalidInputError("face residuals: k = 0, expected at least 1");
@@ -21,8 +21,11 @@ faceResiduals(const SimplexMesh& mesh, const ClosestPointQuery& query, std::size
   faces.reserve(mesh.numFaces());
   points.reserve(mesh.numFaces());
   normals.reserve(mesh.numFaces());
+  const std::size_t surface = mesh.numSurfaceFaces();
+  const std::size_t stride = max_faces == 0 || surface <= max_faces ? 1 : (surface + max_faces - 1) / max_faces;
+  std::size_t index = 0;
   for (FaceId f : mesh.faces()) {
-    if (mesh.isBoundary(f))
+    if (mesh.isBoundary(f) || index++ % stride != 0)
       continue;
     faces.push_back(f);
     points.push_back(facePoint(mesh, f, where, on_surface));

@@ -98,6 +98,10 @@ currentCriterion(const FitContext& fit, const DeformationParams& dp)
   return refinementCriterion(fit.mesh, geometry, distance, dp.distance);
 }
 
+/** Faces whose residual the noise stop measures (face_residual.h): as many as the points of the
+  * noise estimate (kNoiseSamples), so the two sides of the test are measured alike. */
+constexpr std::size_t kNoiseStopFaces = kNoiseSamples;
+
 /** RefinementParams::noise_stop: whether the faces' residual is within the stop's multiple of the
   * targets' noise; records the residual, and that the stop was reached. */
 bool
@@ -107,7 +111,7 @@ reachedNoiseFloor(const FitContext& fit, const DeformationParams& dp, Reconstruc
   if (!(stop > 0.0) || !(fit.data.noise_sigma > 0.0))
     return false;
   const FaceResiduals r = faceResiduals(fit.mesh, *fit.data.query, static_cast<std::size_t>(dp.neighbors),
-                                        dp.cutoff * dp.distance, fit.facePoints(), {}, fit.threads());
+                                        dp.cutoff * dp.distance, fit.facePoints(), {}, fit.threads(), kNoiseStopFaces);
   result.face_residual = r.rms;
   const double floor = stop * fit.data.noise_sigma / std::sqrt(static_cast<double>(dp.neighbors));
   const bool reached = r.measured > 0 && r.rms <= floor;

@@ -50,6 +50,18 @@ TEST(FaceResidual, IsTheDistanceAlongTheNormalToTheData)
     for (FaceId f : sphere.faces())
       EXPECT_NEAR(r.by_face[f.idx()], std::abs(t), 1e-12);
     EXPECT_NEAR(r.rms, std::abs(t), 1e-12);
+    // Every n-th face: at most max_faces measured, the same residual, the others none.
+    const FaceResiduals some = faceResiduals(sphere, data, 1, 1.0, FacePoints::OnSurface, {}, 0, 10);
+    EXPECT_LE(some.measured, 10u);
+    EXPECT_GE(some.measured, 5u);
+    std::size_t with = 0;
+    for (FaceId f : sphere.faces())
+      if (some.by_face[f.idx()] >= 0.0) {
+        EXPECT_NEAR(some.by_face[f.idx()], std::abs(t), 1e-12);
+        ++with;
+      }
+    EXPECT_EQ(with, some.measured);
+    EXPECT_NEAR(some.rms, std::abs(t), 1e-12);
   }
   // Sideways offsets do not count: four points around each face point, in the face's plane, whose
   // mean is the face point (k = 4) or one of which is the target (k = 1).

@@ -35,9 +35,12 @@ struct FaceResiduals
   * \param[in] k points averaged by the target (the external force's k), >= 1
   * \param[in] max_distance a face whose point has no data point within it gets no residual, > 0
   * \param[in] where the faces' points; on_surface as for facePoint()
+  * \param[in] max_faces 0 measures every face; else every n-th surface face (in slot order), n the
+  *            smallest that measures at most max_faces, the others get -1 (an RMS over 2,000
+  *            faces is within a few per cent of the whole mesh's)
   * \throw InvalidInputError when k is 0 or max_distance is not positive */
 FaceResiduals faceResiduals(const SimplexMesh& mesh, const ClosestPointQuery& query, std::size_t k, double max_distance,
                             FacePoints where = FacePoints::OnSurface, FaceProperty<std::uint8_t> on_surface = {},
-                            int threads = 0);
+                            int threads = 0, std::size_t max_faces = 0);
 
 } // namespace pcl_simplex
