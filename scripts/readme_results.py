@@ -177,6 +177,11 @@ and an analytic torus (R = 1, a = 0.4) with a fine reference triangulation; `pcl
 
 {table("out/sweep/summary.md")}
 
+With noise of 0.25 and 0.5 % the refinement's noise stop ends the fit at its last uniform level
+(about 8,000 of the 20,000 vertices): refined to the budget (`-refine_noise 0`, the fit before the
+stop), Chamfer-L1 was 7.61e-4 and 1.49e-3 on the bunny, 6.52e-4 and 1.24e-3 on the torus. At 1 %
+the residual stays above the noise a target of 28 points keeps and the fit uses its budget.
+
 Where pcl_simplex is not watertight it leaves out the faces where there is no data (under the
 bunny, missing scans, where outliers made the torus's envelope): the torus with noise comes out
 closed, genus 1 up to 0.5 % noise and genus 2 at 1 % (its envelope keeps a tunnel the noise
