@@ -145,8 +145,8 @@ struct RefinementParams
     *  NoiseEstimate of the data, k: the force's neighbours), [0, 100]; 0 refines to the budget. The
     *  vertices it has then are the budget of the coarsening cycles. The residual is the fit's error
     *  and the target's noise added in quadrature, so at the default sqrt 2 the fit's error has come
-    *  down to the targets' own noise: smaller faces would follow the noise. A clean sample (sigma
-    *  about 0) is refined to the budget. */
+    *  down to the targets' own noise: smaller faces would follow the noise. A clean sample of a
+    *  smooth surface (sigma about 0) is refined to the budget. */
   double noise_stop = kSqrt2;
 };
 
