@@ -151,13 +151,6 @@ detail::estimateNoise(const std::vector<Vec3>& points, const ClosestPointQuery& 
   return e;
 }
 
-double
-detail::estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
-                           std::size_t max_samples, int threads)
-{
-  return estimateNoise(points, index, k, max_samples, threads).ratio;
-}
-
 int
 neighborsForNoise(double ratio)
 {

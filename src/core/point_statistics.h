@@ -57,11 +57,6 @@ double medianPointSpacing(const std::vector<Vec3>& points, const ClosestPointQue
 NoiseEstimate estimateNoise(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
                             std::size_t max_samples, int threads);
 
-/** estimateNoiseRatio() over index (k + 1 nearest of the points); points finite, k and max_samples
-  * checked. */
-double estimateNoiseRatio(const std::vector<Vec3>& points, const ClosestPointQuery& index, int k,
-                          std::size_t max_samples, int threads);
-
 /** The border test of findBorderPoints() for a point p and its count nearest other points: their
   * centroid lies farther than ratio x their mean distance from p. */
 bool isBorderPoint(const Vec3& p, const Vec3* neighbors, int count, double ratio);
