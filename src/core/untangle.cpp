@@ -40,6 +40,17 @@ countFlags(const std::vector<std::uint8_t>& flags)
   return static_cast<std::size_t>(std::count(flags.begin(), flags.end(), 1));
 }
 
+/** The inverse of facesOfTriangles(): per FaceFan triangle, the flag of its face (by face slot). */
+std::vector<std::uint8_t>
+trianglesOfFaces(const SimplexMesh& mesh, const std::vector<std::uint8_t>& faces)
+{
+  std::vector<std::uint8_t> triangles;
+  for (FaceId f : mesh.faces())
+    if (!mesh.isBoundary(f))
+      triangles.insert(triangles.end(), static_cast<std::size_t>(mesh.faceDegree(f)), faces[f.idx()] ? 1 : 0);
+  return triangles;
+}
+
 /** Per FaceFan triangle: 1 when its face has a vertex in patch or next to it. */
 std::vector<std::uint8_t>
 trianglesNear(const SimplexMesh& mesh, const std::vector<VertexId>& patch)
@@ -50,16 +61,11 @@ trianglesNear(const SimplexMesh& mesh, const std::vector<VertexId>& patch)
     for (int i = 0; i < 3; ++i)
       near[mesh.neighbor(v, i).idx()] = 1;
   }
-  std::vector<std::uint8_t> triangles;
-  for (FaceId f : mesh.faces()) {
-    if (mesh.isBoundary(f))
-      continue;
-    bool moved = false;
+  std::vector<std::uint8_t> moved(mesh.faceCapacity(), 0);
+  for (FaceId f : mesh.faces())
     for (DartId d : mesh.faceCycle(f))
-      moved = moved || near[SimplexMesh::vertexOf(d).idx()];
-    triangles.insert(triangles.end(), static_cast<std::size_t>(mesh.faceDegree(f)), moved ? 1 : 0);
-  }
-  return triangles;
+      moved[f.idx()] = moved[f.idx()] || near[SimplexMesh::vertexOf(d).idx()];
+  return trianglesOfFaces(mesh, moved);
 }
 
 } // namespace
@@ -84,22 +90,17 @@ untangle(SimplexMesh& mesh, const IntersectionFinder& finder, const UntanglePara
     FaceProperty<std::uint8_t> on_surface = mesh.faceProperty<std::uint8_t>(kOnSurfaceFacesProperty, 0);
     for (int round = 0; round < kOnSurfaceRounds && report.final_triangles > 0; ++round) {
       const std::vector<std::uint8_t> faces = facesOfTriangles(mesh, crossing);
-      std::vector<std::uint8_t> candidates;
       std::size_t newly = 0;
-      for (FaceId f : mesh.faces()) {
-        if (mesh.isBoundary(f))
-          continue;
+      for (FaceId f : mesh.faces())
         if (faces[f.idx()] && on_surface[f] == 0) {
           on_surface[f] = 1;
           ++newly;
         }
-        candidates.insert(candidates.end(), static_cast<std::size_t>(mesh.faceDegree(f)), faces[f.idx()]);
-      }
       if (newly == 0)
         break;
       report.on_surface_faces += newly;
       // Every crossing left or new has a triangle of a face that crossed: only the flagged ones moved.
-      crossing = finder.intersectingTriangles(triangles(), candidates);
+      crossing = finder.intersectingTriangles(triangles(), trianglesOfFaces(mesh, faces));
       report.final_triangles = countFlags(crossing);
     }
   }
