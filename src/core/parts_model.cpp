@@ -384,7 +384,6 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
   }
   result.cut_zones = zones.size();
 
-
   // 3. A spanning forest of the contacts, most points first; each joint's two zones opened, then
   //    connected (openZones() keeps the ids of everything outside the zones it opens).
   detail::UnionFind joined_parts(parts.size());
@@ -485,7 +484,6 @@ reconstructFromParts(const std::vector<Vec3>& points, const std::vector<Part>& p
       return inputs.progress(scaled);
     };
   result.whole = reconstructSurface(points, whole, whole_inputs);
-
   result.cancelled = result.whole.cancelled;
   return result;
 }
