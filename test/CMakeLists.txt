@@ -14,6 +14,7 @@ add_executable(test_core
   core/test_outliers.cpp
   core/test_noise.cpp
   core/test_face_residual.cpp
+  core/test_neighbor_cache.cpp
   core/test_properties.cpp
   core/test_envelope.cpp
   core/test_topology_cut.cpp

@@ -37,6 +37,7 @@ add_library(pcl_simplex_core
   contour.cpp
   adaptation.cpp
   face_residual.cpp
+  neighbor_cache.cpp
   volume_image.cpp
   image_force.cpp
   iso_points.cpp

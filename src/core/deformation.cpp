@@ -1,4 +1,5 @@
 #include <pcl_simplex/core/deformation.h>
+#include <pcl_simplex/core/neighbor_cache.h>
 #include <pcl_simplex/core/errors.h>
 #include <pcl_simplex/core/thread_tuner.h>
 
@@ -144,8 +145,8 @@ Deformer::computeReverseAttraction()
   const auto& pts = *data_points_;
   const double radius = params_.cutoff * params_.distance;
   const long m = static_cast<long>(pts.size());
-  reverse_.assign(n, Vec3{0, 0, 0});
-  reverse_count_.assign(n, 0u);
+  reverse_.resize(n);
+  reverse_count_.resize(n);
   if (assignment_revision_ != mesh_.revision() || steps_ - assigned_step_ >= params_.reassign_every ||
       assignment_.size() != pts.size()) {
     // Exact assignment through a grid of cubes about an edge wide over the live vertices: a
@@ -188,23 +189,31 @@ Deformer::computeReverseAttraction()
       assignment_[i] = best <= radius * radius ? v : kInvalidIndex;
     }
   }
-  for (std::size_t i = 0; i < pts.size(); ++i) {
+  std::fill(reverse_.begin(), reverse_.end(), Vec3{0, 0, 0});
+  std::fill(reverse_count_.begin(), reverse_count_.end(), 0u);
+  for (long i = 0; i < m; ++i) {
     const std::uint32_t v = assignment_[i];
     if (v == kInvalidIndex)
       continue;
     reverse_[v] += pts[i] - pos[v];
     ++reverse_count_[v];
   }
-  for (std::size_t v = 0; v < n; ++v)
+  const long vertices = static_cast<long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (long v = 0; v < vertices; ++v)
     if (reverse_count_[v] > 0)
       reverse_[v] = reverse_[v] / static_cast<double>(reverse_count_[v]);
   // Spread each pull over the 1-ring: a single vertex dragged alone toward far data folds the mesh.
   for (int pass = 0; pass < params_.attraction_smoothing; ++pass) {
     reverse_tmp_ = reverse_;
-    for (VertexId v : mesh_.vertices()) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (long i = 0; i < vertices; ++i) {
+      const VertexId v(static_cast<std::uint32_t>(i));
+      if (!mesh_.isAlive(v))
+        continue;
       Vec3 sum = reverse_tmp_[v.idx()];
-      for (int i = 0; i < 3; ++i)
-        sum += reverse_tmp_[mesh_.neighbor(v, i).idx()];
+      for (int k = 0; k < 3; ++k)
+        sum += reverse_tmp_[mesh_.neighbor(v, k).idx()];
       reverse_[v.idx()] = sum / 4.0;
       if (reverse_count_[v.idx()] == 0 && squaredNorm(reverse_[v.idx()]) > 0)
         reverse_count_[v.idx()] = 1;
@@ -250,23 +259,10 @@ Deformer::updateTargets(double radius)
   targets_k_ = params_.neighbors;
   if (requery_.empty())
     return;
-  const std::size_t m = requery_.size();
-  if (requery_pos_.size() < m) { // grow only (the count changes every step)
-    requery_pos_.resize(m);
-    requery_target_.resize(m);
-    requery_found_.resize(m);
-  }
-  for (std::size_t j = 0; j < m; ++j)
-    requery_pos_[j] = pos[requery_[j]];
-  nearestMeanBatch(*data_, requery_pos_.data(), m, k, radius, requery_target_.data(), requery_found_.data(), threads_,
-                   &scratch_);
-  for (std::size_t j = 0; j < m; ++j) {
-    const std::uint32_t v = requery_[j];
-    found_[v] = requery_found_[j];
-    if (requery_found_[j])
-      target_[v] = requery_target_[j];
-    queried_at_[v] = requery_pos_[j];
-  }
+  nearestMeanCached(*data_, neighbors(), k, pos.data(), n, requery_, radius, target_.data(), found_.data(), threads_,
+                    scratch_);
+  for (std::uint32_t v : requery_)
+    queried_at_[v] = pos[v];
 }
 
 void
@@ -289,7 +285,7 @@ Deformer::updateBorderTargets(double radius)
   for (std::size_t j = 0; j < m; ++j)
     requery_pos_[j] = pos[requery_[j]];
   nearestMeanBatch(*border_, requery_pos_.data(), m, 1, radius, requery_target_.data(), requery_found_.data(), threads_,
-                   &scratch_);
+                   &border_scratch_);
   for (std::size_t j = 0; j < m; ++j) {
     border_found_[requery_[j]] = requery_found_[j];
     if (requery_found_[j])
@@ -499,9 +495,13 @@ Deformer::stepWith(int threads)
     throw NumericalError("deformation step produced " + std::to_string(non_finite) +
                          " non-finite vertex positions (check the input data and parameters)");
   auto& positions = mesh_.positions();
-  for (VertexId v : mesh_.vertices()) {
-    positions[v.idx()] += next_[v.idx()];
-    velocity[v.idx()] = next_[v.idx()];
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (long i = 0; i < n; ++i) {
+    const std::size_t v = static_cast<std::size_t>(i);
+    if (!mesh_.isAlive(VertexId(static_cast<std::uint32_t>(v))))
+      continue;
+    positions[v] += next_[v];
+    velocity[v] = next_[v];
   }
   StepReport r;
   const double count = live > 0 ? static_cast<double>(live) : 1.0;

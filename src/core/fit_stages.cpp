@@ -82,15 +82,20 @@ coarseForThePull(const FitContext& fit)
 
 /** Refinement criterion of the current mesh, with each vertex's distance to its target. */
 std::vector<double>
-currentCriterion(const FitContext& fit, const DeformationParams& dp)
+currentCriterion(FitContext& fit, const DeformationParams& dp)
 {
   SimplexGeometry geometry;
   computeGeometry(fit.mesh, geometry, fit.threads());
   const std::size_t capacity = fit.mesh.vertexCapacity();
   std::vector<Vec3> target(capacity);
   std::vector<std::uint8_t> found(capacity, 0);
-  nearestMeanBatch(*fit.data.query, fit.mesh.positions().data(), capacity, static_cast<std::size_t>(dp.neighbors),
-                   dp.cutoff * dp.distance, target.data(), found.data(), fit.threads());
+  std::vector<std::uint32_t> live;
+  live.reserve(fit.mesh.numVertices());
+  for (VertexId v : fit.mesh.vertices())
+    live.push_back(v.idx());
+  CachedQueryScratch scratch;
+  nearestMeanCached(*fit.data.query, fit.neighbors, static_cast<std::size_t>(dp.neighbors), fit.mesh.positions().data(),
+                    capacity, live, dp.cutoff * dp.distance, target.data(), found.data(), fit.threads(), scratch);
   std::vector<double> distance(capacity, -1.0);
   for (VertexId v : fit.mesh.vertices())
     if (found[v.idx()])
@@ -266,8 +271,9 @@ namespace {
 
 /** A Deformer of the fit's mesh set up for run: its parameters, data, image and thread tuner. */
 void
-configureDeformer(Deformer& deformer, const FitContext& fit, const Run& run)
+configureDeformer(Deformer& deformer, FitContext& fit, const Run& run)
 {
+  deformer.setNeighborCache(&fit.neighbors);
   deformer.setParams(deformationParams(fit, run));
   deformer.setData(fit.data.query);
   deformer.setNormalLineData(fit.normal_line);

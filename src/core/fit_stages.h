@@ -2,6 +2,7 @@
 // over one FitContext. Not installed.
 #pragma once
 
+#include <pcl_simplex/core/neighbor_cache.h>
 #include <pcl_simplex/core/reconstruction.h>
 
 #include <chrono>
@@ -74,6 +75,8 @@ struct FitContext
   ThreadTuner& tuner;             ///< the threads of the steps when params.threads is 0
   /** The threads of the parallel work outside the steps: the parameter, or the tuner's choice. */
   int threads() const { return params.threads > 0 ? params.threads : tuner.best(); }
+  /** The vertices' nearest data points, shared by the runs' Deformers and the refinement criterion. */
+  NeighborCache neighbors;
   int levels = 1;                 ///< uniform levels (level 0 is the initial mesh)
   std::size_t budget = 0;         ///< vertex budget
   double initial_face_area = 0.0; ///< mean surface-face area of the initial mesh: the refinement unit

@@ -36,6 +36,7 @@
 #pragma once
 
 #include <pcl_simplex/core/closest_point.h>
+#include <pcl_simplex/core/neighbor_cache.h>
 #include <pcl_simplex/core/geometry.h>
 #include <pcl_simplex/core/neighborhoods.h>
 #include <pcl_simplex/core/simplex_mesh.h>
@@ -159,6 +160,10 @@ public:
   /** \brief Let tuner choose the threads of each step (when DeformationParams::threads is 0) and
     *  time the steps for it. Not owned; may be shared by the Deformers of one fit. */
   void setThreadTuner(ThreadTuner* tuner);
+  /** \brief Keep the vertices' nearest data points (the targets' candidates, neighbor_cache.h) in
+    *  `cache` instead of the Deformer: the Deformers of one fit's runs share them, so a run starts
+    *  from the candidates the last one left. Not owned; nullptr: the Deformer's own. */
+  void setNeighborCache(NeighborCache* cache) { shared_neighbors_ = cache; }
   /** \brief The data for the reverse attraction set with setDataPoints (or nullptr). */
   const std::vector<Vec3>* dataPoints() const { return data_points_; }
 
@@ -211,7 +216,8 @@ private:
   std::vector<Vec3> reverse_, reverse_tmp_;
   std::vector<std::uint32_t> reverse_count_;
   // Targets are re-queried only for vertices that moved by more than a small fraction of the
-  // edge length since their last query (near convergence, few do).
+  // edge length since their last query (near convergence, few do), and answered from the
+  // vertices' candidates where those prove the answer (neighbor_cache.h).
   std::uint64_t targets_revision_ = 0;
   double targets_radius_ = 0.0;
   int targets_k_ = 0;
@@ -219,9 +225,14 @@ private:
   std::vector<std::uint8_t> found_;
   std::vector<Vec3> queried_at_;
   std::vector<std::uint32_t> requery_;
+  CachedQueryScratch scratch_;
+  // The border's targets.
   std::vector<Vec3> requery_pos_, requery_target_;
   std::vector<std::uint8_t> requery_found_;
-  NearestScratch scratch_;
+  NearestScratch border_scratch_;
+  NeighborCache own_neighbors_;                ///< the candidates, unless setNeighborCache() gave some
+  NeighborCache* shared_neighbors_ = nullptr;
+  NeighborCache& neighbors() { return shared_neighbors_ != nullptr ? *shared_neighbors_ : own_neighbors_; }
   long steps_ = 0;
   SimplexGeometry geometry_;
   std::vector<double> target_h_;
