@@ -3,6 +3,7 @@
 #include "parallel.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <limits>

@@ -139,6 +139,7 @@ public:
   {
     data_ = data;
     targets_revision_ = 0;
+    own_neighbors_ = NeighborCache{}; // another index, maybe at the same address
   }
   /** \brief Targets along the normals instead of the nearest data points (images), or nullptr.
     *  Not owned. Queried for every vertex at every step (the normals turn as the mesh moves). */
@@ -162,7 +163,8 @@ public:
   void setThreadTuner(ThreadTuner* tuner);
   /** \brief Keep the vertices' nearest data points (the targets' candidates, neighbor_cache.h) in
     *  `cache` instead of the Deformer: the Deformers of one fit's runs share them, so a run starts
-    *  from the candidates the last one left. Not owned; nullptr: the Deformer's own. */
+    *  from the candidates the last one left. Not owned; nullptr: the Deformer's own. Entries are
+    *  known by the index's address: a shared cache serves one index for its whole life. */
   void setNeighborCache(NeighborCache* cache) { shared_neighbors_ = cache; }
   /** \brief The data for the reverse attraction set with setDataPoints (or nullptr). */
   const std::vector<Vec3>* dataPoints() const { return data_points_; }

@@ -7,7 +7,6 @@
 #include <pcl_simplex/core/closest_point.h>
 #include <pcl_simplex/core/types.h>
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
