@@ -106,7 +106,9 @@ NeighborCache::answer(std::size_t v, const Vec3& q, std::size_t k, double max_di
 std::size_t
 cacheCandidates(const ClosestPointQuery& index, std::size_t k)
 {
-  const std::size_t c = std::min({index.maxNeighbors(), kMaxCandidates, std::max(kCandidatesPerNeighbor * k, kMinCandidates)});
+  if (k < kMinCachedNeighbors)
+    return 0;
+  const std::size_t c = std::min({index.maxNeighbors(), kMaxCandidates, kCandidatesPerNeighbor * k});
   return c > k ? c : 0;
 }
 
@@ -146,14 +148,27 @@ nearestMeanCached(const ClosestPointQuery& index, NeighborCache& cache, std::siz
     scratch.positions.resize(m);
   for (std::size_t j = 0; j < m; ++j)
     scratch.positions[j] = positions[missed[j]];
-  const std::size_t asked = candidates > 0 ? candidates : k;
+  if (candidates == 0) {
+    // No cache: nearestMeanBatch() itself, its targets scattered to the slots.
+    if (scratch.points.size() < m)
+      scratch.points.resize(m);
+    scratch.answered.resize(m);
+    nearestMeanBatch(index, scratch.positions.data(), m, k, max_distance, scratch.points.data(), scratch.answered.data(),
+                     threads, &scratch.nearest);
+    for (std::size_t j = 0; j < m; ++j) {
+      found[missed[j]] = scratch.answered[j];
+      if (scratch.answered[j])
+        targets[missed[j]] = scratch.points[j];
+    }
+    return;
+  }
+  const std::size_t asked = candidates;
   if (scratch.points.size() < m * asked)
     scratch.points.resize(m * asked);
   if (scratch.counts.size() < m)
     scratch.counts.resize(m);
-  // With a cache: the nearest points at any distance (the test needs the K-th), filtered below.
-  index.nearestBatch(scratch.positions.data(), m, asked,
-                     candidates > 0 ? std::numeric_limits<double>::infinity() : max_distance, scratch.points.data(),
+  // The nearest points at any distance (the test needs the farthest), filtered below.
+  index.nearestBatch(scratch.positions.data(), m, asked, std::numeric_limits<double>::infinity(), scratch.points.data(),
                      scratch.counts.data(), threads);
   const long count = static_cast<long>(m);
 #pragma omp parallel for schedule(static) num_threads(detail::threadCount(threads))
@@ -161,8 +176,7 @@ nearestMeanCached(const ClosestPointQuery& index, NeighborCache& cache, std::siz
     const std::uint32_t v = missed[j];
     const Vec3* points = scratch.points.data() + static_cast<std::size_t>(j) * asked;
     const std::size_t n = std::min<std::size_t>(scratch.counts[j], asked);
-    if (candidates > 0)
-      cache.store(v, scratch.positions[j], points, n, n < candidates || n >= index.size());
+    cache.store(v, scratch.positions[j], points, n, n < candidates || n >= index.size());
     // The index's k nearest (nearest first) within max_distance, as nearestMeanBatch() takes them.
     const double r2 = max_distance * max_distance;
     Vec3 sum{0, 0, 0};

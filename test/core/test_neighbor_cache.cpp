@@ -116,6 +116,12 @@ TEST(NeighborCache, UnmovedPositionsAreAnsweredWithoutTheIndex)
   nearestMeanCached(index, cache, 4, w.positions.data(), w.positions.size(), w.slots, 1.0, target.data(), found.data(),
                     1, scratch);
   EXPECT_EQ(index.asked.load(), w.positions.size() + 1);
+  // The closest point alone is always the index's (kMinCachedNeighbors).
+  const std::size_t before = index.asked.load();
+  nearestMeanCached(index, cache, 1, w.positions.data(), w.positions.size(), w.slots, 1.0, target.data(), found.data(),
+                    1, scratch);
+  EXPECT_EQ(cacheCandidates(index, 1), 0u);
+  EXPECT_EQ(index.asked.load(), before + w.positions.size());
   // Another index: every entry is dropped.
   const CountingIndex other(data);
   nearestMeanCached(other, cache, 4, w.positions.data(), w.positions.size(), w.slots, 1.0, target.data(), found.data(),

@@ -50,18 +50,25 @@ private:
 };
 
 /** \brief Candidates per vertex for targets of k points from `index`: kCandidatesPerNeighbor x k
-  *  (at least kMinCandidates, at most what the index gives); 0 when that is not more than k. */
+  *  (at most what the index gives); 0 (no cache) for k below kMinCachedNeighbors or when that is
+  *  not more than k. */
 std::size_t cacheCandidates(const ClosestPointQuery& index, std::size_t k);
 
 /** \brief Three times k candidates reach about 1.7 times as far as k on a surface (sqrt 3), so the
   *  k nearest of a vertex that moved by up to a third of the k-th distance still lie among them. */
 inline constexpr std::size_t kCandidatesPerNeighbor = 3;
-/** \brief Candidates at least (k = 1: a move of about a spacing). */
-inline constexpr std::size_t kMinCandidates = 8;
+/** \brief The closest point alone (k = 1, clean samples) is looked up in the index: there the
+  *  fitted vertices settle where two points are equally near (the target flips as a vertex crosses
+  *  their bisector), and which of the two a cache and an index return differs; on the hand from
+  *  parts with -max_vertices 40000 the cache's choice led the joined fit into 48,768 crossing
+  *  triangles against 2,307 (scripts/figure3_hand.sh). A mean of several points moves little when
+  *  one of them is swapped. */
+inline constexpr std::size_t kMinCachedNeighbors = 2;
 
 /** \brief Reused buffers of nearestMeanCached(). */
 struct CachedQueryScratch
 {
+  NearestScratch nearest;
   std::vector<std::uint32_t> missed;
   std::vector<Vec3> positions, points;
   std::vector<std::uint32_t> counts;
