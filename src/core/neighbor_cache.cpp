@@ -119,25 +119,25 @@ nearestMeanCached(const ClosestPointQuery& index, NeighborCache& cache, std::siz
 {
   k = std::max<std::size_t>(k, 1);
   const std::size_t candidates = cacheCandidates(index, k);
-  const std::size_t listed = vertices.size();
+  // The listed vertices the cache cannot answer, and their positions.
   std::vector<std::uint32_t>& missed = scratch.missed;
   missed.clear();
   if (candidates == 0)
     missed = vertices;
   else {
     cache.prepare(&index, capacity, candidates);
-    scratch.answered.resize(listed);
+    const long listed = static_cast<long>(vertices.size());
+    scratch.answered.resize(vertices.size());
     std::uint8_t* answered = scratch.answered.data();
-    const long count = static_cast<long>(listed);
 #pragma omp parallel for schedule(static) num_threads(detail::threadCount(threads))
-    for (long j = 0; j < count; ++j) {
+    for (long j = 0; j < listed; ++j) {
       const std::uint32_t v = vertices[j];
       bool hit = false;
       answered[j] = cache.answer(v, positions[v], k, max_distance, targets[v], hit) ? 1 : 0;
       if (answered[j])
         found[v] = hit ? 1 : 0;
     }
-    for (std::size_t j = 0; j < listed; ++j)
+    for (std::size_t j = 0; j < vertices.size(); ++j)
       if (!answered[j])
         missed.push_back(vertices[j]);
   }
@@ -162,27 +162,27 @@ nearestMeanCached(const ClosestPointQuery& index, NeighborCache& cache, std::siz
     }
     return;
   }
-  const std::size_t asked = candidates;
-  if (scratch.points.size() < m * asked)
-    scratch.points.resize(m * asked);
+  // The index's nearest points at any distance (the cache's test needs the farthest), which refill
+  // the cache; the target is the first k of them within max_distance, as nearestMeanBatch() takes.
+  if (scratch.points.size() < m * candidates)
+    scratch.points.resize(m * candidates);
   if (scratch.counts.size() < m)
     scratch.counts.resize(m);
-  // The nearest points at any distance (the test needs the farthest), filtered below.
-  index.nearestBatch(scratch.positions.data(), m, asked, std::numeric_limits<double>::infinity(), scratch.points.data(),
-                     scratch.counts.data(), threads);
-  const long count = static_cast<long>(m);
+  index.nearestBatch(scratch.positions.data(), m, candidates, std::numeric_limits<double>::infinity(),
+                     scratch.points.data(), scratch.counts.data(), threads);
+  const double r2 = max_distance * max_distance;
+  const long queried = static_cast<long>(m);
 #pragma omp parallel for schedule(static) num_threads(detail::threadCount(threads))
-  for (long j = 0; j < count; ++j) {
+  for (long j = 0; j < queried; ++j) {
     const std::uint32_t v = missed[j];
-    const Vec3* points = scratch.points.data() + static_cast<std::size_t>(j) * asked;
-    const std::size_t n = std::min<std::size_t>(scratch.counts[j], asked);
-    cache.store(v, scratch.positions[j], points, n, n < candidates || n >= index.size());
-    // The index's k nearest (nearest first) within max_distance, as nearestMeanBatch() takes them.
-    const double r2 = max_distance * max_distance;
+    const Vec3& q = scratch.positions[j];
+    const Vec3* points = scratch.points.data() + static_cast<std::size_t>(j) * candidates;
+    const std::size_t n = std::min<std::size_t>(scratch.counts[j], candidates);
+    cache.store(v, q, points, n, n < candidates || n >= index.size());
     Vec3 sum{0, 0, 0};
     std::size_t c = 0;
     for (std::size_t i = 0; i < std::min(n, k); ++i)
-      if (squaredNorm(points[i] - scratch.positions[j]) <= r2) {
+      if (squaredNorm(points[i] - q) <= r2) {
         sum += points[i];
         ++c;
       }

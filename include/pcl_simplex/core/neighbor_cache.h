@@ -29,11 +29,7 @@ public:
     *  `vertices` vertices: entries are kept while index and count stay the same (they hold for
     *  any position: a vertex slot reused by another vertex only fails the test), new slots empty. */
   void prepare(const ClosestPointQuery* index, std::size_t vertices, std::size_t candidates);
-  /** \brief Room for `vertices` vertices of `candidates` points each; every entry empty. */
-  void reset(std::size_t vertices, std::size_t candidates);
-  /** \brief Candidates per vertex (0: not reset yet). */
-  std::size_t candidates() const { return candidates_; }
-  /** \brief Keep the first `count` points (nearest first; count <= candidates()) that the index
+  /** \brief Keep the first `count` points (nearest first; at most the prepared count) that the index
     *  gave for vertex v at anchor. `complete`: the index has no other point (count is its size). */
   void store(std::size_t v, const Vec3& anchor, const Vec3* points, std::size_t count, bool complete);
   /** \brief The mean of the (up to) k nearest data points of q within max_distance, when v's
@@ -41,6 +37,9 @@ public:
   bool answer(std::size_t v, const Vec3& q, std::size_t k, double max_distance, Vec3& mean, bool& found) const;
 
 private:
+  /** Room for `vertices` vertices of `candidates` points each; every entry empty. */
+  void reset(std::size_t vertices, std::size_t candidates);
+
   const ClosestPointQuery* index_ = nullptr;
   std::size_t candidates_ = 0;
   std::vector<Vec3> points_;                 ///< candidates_ per vertex, nearest first
